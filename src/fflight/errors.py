@@ -79,5 +79,8 @@ class MeshError(SceneError):
 
 def did_you_mean(key: str, choices: Iterable[str]) -> str:
     """``" (did you mean 'x'?)"`` for the closest of ``choices``, or ``""``."""
-    close = difflib.get_close_matches(key, list(choices), n=1, cutoff=0.6)
+    choices = list(choices)
+    close = difflib.get_close_matches(key, choices, n=1, cutoff=0.6)
+    if not close and len(key) >= 3:  # a prefix or a part: "separate" -> "separate_specular_color"
+        close = [c for c in choices if key.lower() in c.lower()][:1]
     return f" (did you mean {close[0]!r}?)" if close else ""
