@@ -2,6 +2,6 @@
 
 from .reference import shade_reference
 from .result import ShadeResult, Terms
-from .shade import shade
+from .api import shade
 
 __all__ = ["shade", "shade_reference", "ShadeResult", "Terms"]

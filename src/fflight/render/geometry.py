@@ -1,0 +1,93 @@
+"""Per object: its mesh, carried to eye and clip space, and its vertices lit (GL's per-vertex work)."""
+
+from __future__ import annotations
+
+import functools
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+
+from ..lighting import ShadeResult, shade
+from ..scene.document import BUILTIN_MESHES, RenderSettings, SceneObject
+from ..state import Lighting
+from ..transform import transform_normals, transform_positions
+
+__all__ = ["ObjectGeometry", "object_mesh", "prepare_object"]
+
+
+@functools.lru_cache(maxsize=32)
+def _cached_mesh(mesh: str, options: tuple, file: Optional[str], mtime: float):
+    from ..scene.builtin import builtin_mesh
+    from ..scene.mesh import load_mesh
+    if file is None:
+        return builtin_mesh(mesh, **dict(options))
+    return load_mesh(file)
+
+
+def object_mesh(obj: SceneObject, base_dir: Path):
+    """The object's :class:`~fflight.scene.mesh.Mesh`: a built-in, or a file relative to
+    ``base_dir`` (cached on name, options and the file's mtime)."""
+    from ..errors import FflightError
+    if obj.mesh in BUILTIN_MESHES:
+        try:
+            return _cached_mesh(obj.mesh, tuple(sorted(obj.mesh_options.items())), None, 0.0)
+        except TypeError as e:  # unhashable option values
+            from ..errors import MeshError
+            raise MeshError("mesh_options", obj.mesh_options, f"options must be numbers: {e}") from None
+        except FflightError:
+            raise
+    path = Path(base_dir) / obj.mesh
+    try:
+        mtime = os.stat(path).st_mtime
+    except OSError:
+        mtime = -1.0
+    return _cached_mesh(obj.mesh, (), str(path), mtime)
+
+
+@dataclass(frozen=True)
+class ObjectGeometry:
+    """One object after the per-vertex stages.
+
+    ``eye`` (N, 4) and ``normal`` (N, 3) are eye space (after the normal matrix and
+    GL_RESCALE_NORMAL / GL_NORMALIZE), ``clip`` (N, 4) is gl_Position, ``faces`` (T, 3).
+    ``front``/``back`` are the lit colours (``None`` where not needed: phong shading, or no
+    two-sided lighting); ``colors`` (N, 4) the vertex colours fed to colour material.
+    """
+
+    eye: np.ndarray
+    normal: np.ndarray
+    clip: np.ndarray
+    faces: np.ndarray
+    lighting: Lighting
+    colors: Optional[np.ndarray]
+    front: Optional[ShadeResult]
+    back: Optional[ShadeResult]
+
+
+def prepare_object(mesh, modelview: np.ndarray, projection: np.ndarray, lighting: Lighting,
+                   settings: RenderSettings, shading: str) -> ObjectGeometry:
+    """Transform and (for smooth and flat shading) light one mesh's vertices.
+
+    ``lighting`` has its lights in eye coordinates already.
+    """
+    eye = transform_positions(modelview, mesh.positions)
+    normal = transform_normals(modelview, mesh.normals, normalize_=settings.normalize,
+                               rescale=settings.rescale_normal)
+    clip = eye @ projection.T
+    colors = None
+    if lighting.color_material is not None:
+        # GL's current colour is (1, 1, 1, 1) when the mesh has no vertex colours
+        colors = mesh.colors if mesh.colors is not None else np.ones((eye.shape[0], 4), np.float32)
+    front = back = None
+    if shading != "phong":
+        # float32 in the kernel: far inside the 1/255 of the picture (the kernel agrees
+        # with the float64 reference to 2e-5).
+        e32, n32 = eye.astype(np.float32), normal.astype(np.float32)
+        front = shade(lighting, e32, n32, face="front", colors=colors)
+        if lighting.light_model.two_side:
+            back = shade(lighting, e32, n32, face="back", colors=colors)
+    return ObjectGeometry(eye=eye, normal=normal, clip=clip, faces=np.asarray(mesh.faces, np.int64),
+                          lighting=lighting, colors=colors, front=front, back=back)
