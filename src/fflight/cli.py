@@ -30,7 +30,38 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--color", nargs=4, type=float, metavar=("R", "G", "B", "A"),
                    help="the vertex colour, for color_material")
     s.set_defaults(run=_cmd_shade)
+
+    r = sub.add_parser("render", help="render a scene file (or the built-in demo) to a PNG",
+                       description="Render SCENE as a fixed-function GL 2.1 program would draw it. "
+                                   "Without SCENE, renders the built-in demo scene.")
+    r.add_argument("scene", nargs="?", help="a scene file (TOML or JSON); default: the demo scene")
+    r.add_argument("-o", "--output", help="the PNG to write (default: <scene name>.png here)")
+    r.add_argument("--width", type=int, help="override render.width")
+    r.add_argument("--height", type=int, help="override render.height")
+    r.add_argument("--shading", choices=("smooth", "flat", "phong"), help="override render.shading")
+    r.set_defaults(run=_cmd_render)
     return p
+
+
+def _load(scene_arg):
+    from .scene import demo_scene, load_scene
+    return load_scene(scene_arg) if scene_arg else demo_scene()
+
+
+def _cmd_render(args) -> int:
+    from pathlib import Path
+
+    from ._progress import progress_reporter
+    from .render import render
+    scene = _load(args.scene)
+    out = Path(args.output) if args.output else Path(f"{scene.name}.png")
+    with progress_reporter() as step:
+        image = render(scene, width=args.width, height=args.height, shading=args.shading, progress=step)
+        step("writing " + str(out))
+        image.save(out)
+    h, w = image.shape[:2]
+    print(f"wrote {out} ({w}×{h}, {'RGBA' if image.alpha else 'RGB'})")
+    return 0
 
 
 def _cmd_shade(args) -> int:
