@@ -1,7 +1,6 @@
 """Scene files: every key checked, errors that name the file, the key path and what is allowed."""
 
 import json
-import math
 
 import numpy as np
 import pytest
@@ -40,6 +39,10 @@ def test_missing_keys_take_gl_initial_values(tmp_path):
     ("[[lights]]\nposition = [0, 0, 1]", LightingError, r"lights\[0\]\.position.*w = 0 is a directional"),
     ("[[lights]]\nspace = 'object'", LightingError, r"lights\[0\]\.space"),
     ("[[objects]]\nmesh = 'teapt'", SceneError, r"objects\[0\]\.mesh = 'teapt'.*did you mean 'teapot'"),
+    ("[[objects]]\nmesh = 'sphere'\nmesh_options = { subdivison = 3 }", SceneError,
+     r"objects\[0\]\.mesh_options\.subdivison.*did you mean 'subdivisions'"),
+    ("[[objects]]\nmesh = 'sphere'\nmesh_options = { radius = -1 }", SceneError,
+     r"objects\[0\]\.mesh_options\.radius = -1: a number > 0"),
     ("[[objects]]\nmesh = 'nothere.obj'", SceneError, r"objects\[0\]\.mesh = 'nothere\.obj': no such file"),
     ("[[objects]]\n[objects.material]\nshininess = 300", LightingError, r"objects\[0\]\.material\.shininess = 300"),
     ("[[objects]]\ntransform = [{ rotat = [1, 0, 0, 1] }]", SceneError, r"objects\[0\]\.transform\[0\]\.rotat.*did you mean 'rotate'"),

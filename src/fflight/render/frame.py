@@ -66,7 +66,7 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
                     shading: Optional[str] = None, meshes=None,
                     progress: Optional[Callable[[str], None]] = None) -> Frame:
     """Run every stage up to and including rasterisation; see :func:`render`."""
-    from ..errors import SceneError
+    from ..errors import FflightError, SceneError
     settings = scene.render
     W = _check_size("width", settings.width if width is None else width)
     H = _check_size("height", settings.height if height is None else height)
@@ -80,7 +80,10 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
     objects, offsets, tri_obj = [], [0], []
     for k, obj in enumerate(scene.objects):
         step(f"lighting object {k}")
-        mesh = meshes[k] if meshes is not None else object_mesh(obj, scene.base_dir)
+        try:
+            mesh = meshes[k] if meshes is not None else object_mesh(obj, scene.base_dir)
+        except FflightError as e:
+            raise e.with_prefix(f"objects[{k}]") from None
         lighting = place_lights(scene.lighting(k), view)       # glLight after gluLookAt
         g = prepare_object(mesh, view @ obj.model_matrix(), projection, lighting, settings, shading)
         objects.append(g)
@@ -109,8 +112,9 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
     # Express the fragments' triangle ids in the full clipped list.
     if keep is not None:
         t = frags.tri
-        frags = type(frags)(tri=np.where(t >= 0, kept[np.maximum(t, 0)], -1).astype(np.int32),
-                            bary=frags.bary, depth=frags.depth)
+        full = np.full(t.shape, -1, np.int32)
+        full[t >= 0] = kept[t[t >= 0]]
+        frags = type(frags)(tri=full, bary=frags.bary, depth=frags.depth)
     return Frame(width=W, height=H, shading=shading, objects=tuple(objects),
                  vertex_offset=np.asarray(offsets), input_tris=tris, tri_src=cm.tri_src, tris=cm.tris, src=cm.src, t=cm.t, win=win,
                  tri_object=tri_object, tri_index=tri_index, front=front, fragments=frags)
@@ -133,6 +137,7 @@ def render(scene: Scene, *, width: Optional[int] = None, height: Optional[int] =
     rgba = np.empty((frame.height, frame.width, 4), np.float32)
     rgba[...] = np.asarray(scene.render.background, np.float32)
     mask = frame.fragments.tri >= 0
-    rgba[mask] = resolve_colors(frame, mask)
+    if mask.any():
+        rgba[mask] = resolve_colors(frame, mask)
     return Image(rgba=rgba[::-1].copy(), alpha=scene.render.background[3] < 1.0,
                  info={"frame": frame})

@@ -81,6 +81,12 @@ def builtin_mesh(name: str, **options) -> Mesh:
     Raises MeshError at ``mesh`` for an unknown name, and at ``mesh_options.<key>`` for an
     unknown option (with a "did you mean"), a value of the wrong type or out of range.
     """
+    options = check_options(name, options)
+    return _BUILDERS[name](**options)
+
+
+def check_options(name: str, options: dict) -> dict:
+    """The options of built-in ``name``, checked (the errors of :func:`builtin_mesh`)."""
     if not isinstance(name, str) or name not in BUILTIN_OPTIONS:
         raise MeshError("mesh", name, "one of " + ", ".join(map(repr, BUILTIN_MESHES))
                         + " or a mesh file" + did_you_mean(str(name), BUILTIN_MESHES))
@@ -92,7 +98,7 @@ def builtin_mesh(name: str, **options) -> Mesh:
                             f"an option of {name!r}: " + ", ".join(known) + did_you_mean(key, known))
         if value is not None or known[key] is not None:
             kw[key] = _check(name, key, value)
-    return _BUILDERS[name](**kw)
+    return kw
 
 
 def sphere(radius: float = 1.0, subdivisions: int = 32, stacks: int | None = None,

@@ -239,6 +239,13 @@ class SceneObject:
                 kw[k] = Material.from_dict(value, p)
             else:
                 kw[k] = ColorMaterial.from_dict(value, p)
+        mesh = kw.get("mesh", "teapot")
+        if mesh in BUILTIN_MESHES:
+            from .builtin import check_options
+            try:
+                check_options(mesh, kw.get("mesh_options", {}))
+            except SceneError as e:
+                raise e.with_prefix(path) from None
         return cls(**kw)
 
     def model_matrix(self) -> np.ndarray:
