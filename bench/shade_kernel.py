@@ -8,7 +8,7 @@ the eye, unit normals facing roughly the eye; ``--lights`` positional spotlights
 attenuation (k0, k1, k2 all nonzero), local viewer, separate specular, shininess in
 [20, 100], spot exponents in [5, 30].  Prints the median of ``--calls`` calls of
 ``fflight.shade`` after a warm-up call (JIT compilation or cache load), in ms and in
-M vertex-lights/s, and the time of the kernel alone.  ``--rss`` also prints the peak RSS.
+M vertex-lights/s, and the time of the kernel alone.  ``--rss`` also prints the peak RSS of the calls (on Linux, the set-up excluded).
 """
 
 from __future__ import annotations
@@ -72,6 +72,7 @@ def main() -> None:
 
     lighting, V, n = workload(args.n, args.lights, np.dtype(args.dtype))
     vl = args.n * args.lights
+    rss_before = _reset_peak_rss() if args.rss else None
     t_shade = median_time(lambda: fflight.shade(lighting, V, n, backend="kernel"), args.calls)
 
     from fflight.lighting._dispatch import shade_kernel
@@ -84,9 +85,36 @@ def main() -> None:
     print(f"  kernel path:    {t_kernel * 1e3:8.2f} ms (without shade()'s validation)   "
           f"{vl / t_kernel / 1e6:8.1f} M vertex-lights/s")
     if args.rss:
-        kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-        print(f"  peak RSS:       {kib / 1024:8.1f} MiB "
-              f"(inputs {(V.nbytes + n.nbytes) / 2**20:.1f} MiB, outputs {2 * args.n * 4 * V.itemsize / 2**20:.1f} MiB)")
+        peak = _status_kib("VmHWM")
+        what = "since the inputs were made" if rss_before is not None else "of the process (no clear_refs)"
+        print(f"  peak RSS:       {peak / 1024:8.1f} MiB {what}; RSS before the calls "
+              f"{(rss_before or 0) / 1024:.1f} MiB; inputs {(V.nbytes + n.nbytes) / 2**20:.1f} MiB, "
+              f"one call's outputs {2 * args.n * 4 * V.itemsize / 2**20:.1f} MiB")
+
+
+def _status_kib(field: str) -> int:
+    """A field of /proc/self/status in KiB (ru_maxrss where there is no /proc)."""
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith(field + ":"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+
+def _reset_peak_rss():
+    """Reset the peak RSS (Linux: clear_refs 5) so that it measures shade, not the set-up.
+
+    Returns the RSS now in KiB, or None where the peak cannot be reset.
+    """
+    try:
+        with open("/proc/self/clear_refs", "w") as f:
+            f.write("5")
+    except OSError:
+        return None
+    return _status_kib("VmRSS")
 
 
 if __name__ == "__main__":

@@ -56,14 +56,18 @@ _JIT = {"fastmath": FASTMATH, "error_model": "numpy"}
 checks (a division by zero never reaches a result: every one is guarded by a select)."""
 
 BLOCK = 256
-"""Vertices per block: the scratch of one task is 18·BLOCK values (18 KiB in float32)."""
+"""Vertices per block: the scratch of one task is 24·BLOCK values (24 KiB in float32)."""
 
 TASKS_PER_THREAD = 4
 
 # Scratch rows, each BLOCK long: V.xyz/V.w, ±n, VP_e, ΣA, ΣD, ΣS (RGB each).
 _VX, _VY, _VZ, _NX, _NY, _NZ, _EX, _EY, _EZ = (k * BLOCK for k in range(9))
 _AR, _AG, _AB, _DR, _DG, _DB, _SR, _SG, _SB = (k * BLOCK for k in range(9, 18))
-SCRATCH = 18 * BLOCK
+# per light: att_i, x (the spot cosine), n ⊙ VP_pli, n ⊙ ĥ_i
+_ATT, _X, _NDVP, _NDH = (k * BLOCK for k in range(18, 22))
+# per light: the halves of the powers (see pow_log)
+_T_SPOT, _T_SPEC = 22 * BLOCK, 23 * BLOCK
+SCRATCH = 24 * BLOCK
 
 
 # ---------------------------------------------------------------------------------------------
@@ -209,10 +213,40 @@ def _powf(x, s):
     return y if pos else zero_case
 
 
+@njit(cache=True, **_JIT)
+def _powf_log(x, s):
+    """The first half of :func:`_powf`: s·log2 x (0 for x = 0)."""
+    return s * _log2f(x if x > _F0 else _F1)
+
+
+@njit(cache=True, **_JIT)
+def _powf_exp(t, x, s):
+    """The second half of :func:`_powf`: exp2(t), and the cases x = 0."""
+    y = _exp2f(t)
+    zero_case = _F1 if s == _F0 else _F0
+    return y if x > _F0 else zero_case
+
+
 def powz(x, s):
-    """x^s for x >= 0, s >= 0, with 0⁰ = 1: fast in float32 (about 1e-6 relative), exact in float64."""
+    """x^s for x >= 0, s >= 0, with 0⁰ = 1: fast in float32 (about 3e-7), exact in float64.
+
+    ``powz(x, s) == pow_exp(pow_log(x, s), x, s)``: the two halves let a kernel run them
+    in separate loops.
+    """
+    return pow_exp(pow_log(x, s), x, s)
+
+
+def pow_log(x, s):
+    """float32: s·log2 x (0 for x = 0); float64: x itself (nothing to do before ``x ** s``)."""
     if isinstance(x, np.float32):
-        return _powf(x, s)
+        return _powf_log(x, s)
+    return x
+
+
+def pow_exp(t, x, s):
+    """float32: exp2(t), 0⁰ = 1, 0^s = 0 for s > 0; float64: x ** s (t is x)."""
+    if isinstance(x, np.float32):
+        return _powf_exp(t, x, s)
     return x ** s
 
 
@@ -222,6 +256,22 @@ def _powz_ov(x, s):
         return lambda x, s: _powf(x, s)
     if x == types.float64:
         return lambda x, s: x ** s
+
+
+@overload(pow_log, jit_options=_JIT)
+def _pow_log_ov(x, s):
+    if x == types.float32:
+        return lambda x, s: _powf_log(x, s)
+    if x == types.float64:
+        return lambda x, s: x
+
+
+@overload(pow_exp, jit_options=_JIT)
+def _pow_exp_ov(t, x, s):
+    if x == types.float32:
+        return lambda t, x, s: _powf_exp(t, x, s)
+    if x == types.float64:
+        return lambda t, x, s: x ** s
 
 
 # ---------------------------------------------------------------------------------------------
@@ -234,21 +284,24 @@ def _load_block(V, n, nsign, local_viewer, s):
     zero = s.dtype.type(0.0)
     one = s.dtype.type(1.0)
     m = V.shape[0]
+    # flat views: LLVM vectorises the strided (de-interleaving) loads of 1-D arrays, not of 2-D
+    vf = V.reshape(-1)
+    nf = n.reshape(-1)
     if V.shape[1] == 4:
         for j in range(m):
-            inv_w = one / V[j, 3]
-            s[_VX + j] = V[j, 0] * inv_w
-            s[_VY + j] = V[j, 1] * inv_w
-            s[_VZ + j] = V[j, 2] * inv_w
+            inv_w = one / vf[4 * j + 3]
+            s[_VX + j] = vf[4 * j] * inv_w
+            s[_VY + j] = vf[4 * j + 1] * inv_w
+            s[_VZ + j] = vf[4 * j + 2] * inv_w
     else:
         for j in range(m):
-            s[_VX + j] = V[j, 0]
-            s[_VY + j] = V[j, 1]
-            s[_VZ + j] = V[j, 2]
+            s[_VX + j] = vf[3 * j]
+            s[_VY + j] = vf[3 * j + 1]
+            s[_VZ + j] = vf[3 * j + 2]
     for j in range(m):
-        s[_NX + j] = nsign * n[j, 0]
-        s[_NY + j] = nsign * n[j, 1]
-        s[_NZ + j] = nsign * n[j, 2]
+        s[_NX + j] = nsign * nf[3 * j]
+        s[_NY + j] = nsign * nf[3 * j + 1]
+        s[_NZ + j] = nsign * nf[3 * j + 2]
     if local_viewer:
         for j in range(m):
             # VP_e = normalize(−V): the eye sits at the eye-space origin
@@ -284,6 +337,8 @@ def _light_block(lp, s_rm, s, m):
     ar, ag, ab = lp[L_AMB], lp[L_AMB + 1], lp[L_AMB + 2]
     dr, dg, db = lp[L_DIF], lp[L_DIF + 1], lp[L_DIF + 2]
     sr, sg, sb = lp[L_SPC], lp[L_SPC + 1], lp[L_SPC + 2]
+    # Three loops, not one (geometry, logarithms, exponentials and sums): each has a shorter
+    # chain of dependent operations, so the CPU overlaps more iterations.
     for j in range(m):
         # VP_pli = normalize(P_pli − V) (positional) or normalize(P_pli.xyz) (directional)
         vpx = px - pos * s[_VX + j]
@@ -300,13 +355,10 @@ def _light_block(lp, s_rm, s, m):
         # spot_i = x^s_rli if x >= cos(c_rli) else 0,  x = (−VP_pli) ⊙ ŝ_dli
         x = -(vpx * sx + vpy * sy + vpz * sz)
         x = x if x > zero else zero
-        spot = powz(x, s_rli)
-        spot = spot if x >= cos_c else zero
-        # n ⊙ VP_pli and f_i
+        # n ⊙ VP_pli
         nx, ny, nz = s[_NX + j], s[_NY + j], s[_NZ + j]
         n_dot_VP = nx * vpx + ny * vpy + nz * vpz
         n_dot_VP = n_dot_VP if n_dot_VP > zero else zero
-        f = one if n_dot_VP > zero else zero
         # n ⊙ ĥ_i, ĥ_i = normalize(VP_pli + VP_e)
         hx = vpx + s[_EX + j]
         hy = vpy + s[_EY + j]
@@ -315,9 +367,23 @@ def _light_block(lp, s_rm, s, m):
         h_ok = hh > zero                      # ĥ_i = 0 when VP_pli = −VP_e
         n_dot_h = (nx * hx + ny * hy + nz * hz) / math.sqrt(hh if h_ok else one)
         n_dot_h = n_dot_h if (h_ok and n_dot_h > zero) else zero
-        spec = f * powz(n_dot_h, s_rm)
+        s[_ATT + j] = att
+        s[_X + j] = x
+        s[_NDVP + j] = n_dot_VP
+        s[_NDH + j] = n_dot_h
+    for j in range(m):
+        s[_T_SPOT + j] = pow_log(s[_X + j], s_rli)
+        s[_T_SPEC + j] = pow_log(s[_NDH + j], s_rm)
+    for j in range(m):
+        # spot_i = x^s_rli if x >= cos(c_rli) else 0;  f_i · (n ⊙ ĥ_i)^s_rm
+        x = s[_X + j]
+        n_dot_VP = s[_NDVP + j]
+        spot = pow_exp(s[_T_SPOT + j], x, s_rli)
+        spot = spot if x >= cos_c else zero
+        f = one if n_dot_VP > zero else zero
+        spec = f * pow_exp(s[_T_SPEC + j], s[_NDH + j], s_rm)
         # the sums, each multiplied by the material (or the vertex colour) at the end
-        w = att * spot
+        w = s[_ATT + j] * spot
         wd = w * n_dot_VP
         ws = w * spec
         s[_AR + j] += w * ar
@@ -355,27 +421,22 @@ def _store_block(C, mat, flags, s, primary, secondary):
     if not (cm_e or cm_a or cm_d or cm_s):
         br, bg, bb = mat[M_BASE], mat[M_BASE + 1], mat[M_BASE + 2]
         alpha = _clamp01(mat[M_ALPHA], zero, one)
+        pf = primary.reshape(-1)              # flat views, for vectorised interleaving stores
+        sf = secondary.reshape(-1)
         for j in range(m):
-            cr = br + s[_AR + j] + s[_DR + j]
-            cg = bg + s[_AG + j] + s[_DG + j]
-            cb = bb + s[_AB + j] + s[_DB + j]
             sr, sg, sb = s[_SR + j], s[_SG + j], s[_SB + j]
-            if separate:
-                primary[j, 0] = _clamp01(cr, zero, one)
-                primary[j, 1] = _clamp01(cg, zero, one)
-                primary[j, 2] = _clamp01(cb, zero, one)
-                secondary[j, 0] = _clamp01(sr, zero, one)
-                secondary[j, 1] = _clamp01(sg, zero, one)
-                secondary[j, 2] = _clamp01(sb, zero, one)
-            else:
-                primary[j, 0] = _clamp01(cr + sr, zero, one)
-                primary[j, 1] = _clamp01(cg + sg, zero, one)
-                primary[j, 2] = _clamp01(cb + sb, zero, one)
-                secondary[j, 0] = zero
-                secondary[j, 1] = zero
-                secondary[j, 2] = zero
-            primary[j, 3] = alpha
-            secondary[j, 3] = zero
+            # single colour: the specular sum joins the primary colour, the secondary is 0
+            pr = s[_AR + j] + s[_DR + j] + (zero if separate else sr)
+            pg = s[_AG + j] + s[_DG + j] + (zero if separate else sg)
+            pb = s[_AB + j] + s[_DB + j] + (zero if separate else sb)
+            pf[4 * j] = _clamp01(br + pr, zero, one)
+            pf[4 * j + 1] = _clamp01(bg + pg, zero, one)
+            pf[4 * j + 2] = _clamp01(bb + pb, zero, one)
+            pf[4 * j + 3] = alpha
+            sf[4 * j] = _clamp01(sr if separate else zero, zero, one)
+            sf[4 * j + 1] = _clamp01(sg if separate else zero, zero, one)
+            sf[4 * j + 2] = _clamp01(sb if separate else zero, zero, one)
+            sf[4 * j + 3] = zero
         return
     for j in range(m):
         for k in range(3):
