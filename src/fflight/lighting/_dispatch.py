@@ -50,6 +50,12 @@ def shade_kernel(lighting: Lighting, positions: np.ndarray, normals: np.ndarray,
     primary = np.empty((N, 4), dtype=dtype)
     secondary = np.empty((N, 4), dtype=dtype)
     if N:
-        shade_blocks(V, n, C, prep.lights, prep.material, prep.flags, primary, secondary,
-                     TASKS_PER_THREAD * numba.get_num_threads())
+        # chunk size 1: the tasks are handed out one by one, so a thread slowed down by
+        # other work on the machine takes fewer of them (numba's default splits statically)
+        old = numba.set_parallel_chunksize(1)
+        try:
+            shade_blocks(V, n, C, prep.lights, prep.material, prep.flags, primary, secondary,
+                         TASKS_PER_THREAD * numba.get_num_threads())
+        finally:
+            numba.set_parallel_chunksize(old)
     return ShadeResult(primary=primary, secondary=secondary)

@@ -58,7 +58,8 @@ checks (a division by zero never reaches a result: every one is guarded by a sel
 BLOCK = 256
 """Vertices per block: the scratch of one task is 24·BLOCK values (24 KiB in float32)."""
 
-TASKS_PER_THREAD = 4
+TASKS_PER_THREAD = 8
+"""Parallel tasks per thread, handed out one at a time (see _dispatch), for balance on a busy machine."""
 
 # Scratch rows, each BLOCK long: V.xyz/V.w, ±n, VP_e, ΣA, ΣD, ΣS (RGB each).
 _VX, _VY, _VZ, _NX, _NY, _NZ, _EX, _EY, _EZ = (k * BLOCK for k in range(9))
