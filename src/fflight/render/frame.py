@@ -21,7 +21,7 @@ from ..raster import clip_triangles, front_facing, rasterize, signed_area, to_wi
 from ..scene.document import MAX_VIEWPORT, SHADINGS, Scene
 from ..transform import place_lights
 from .geometry import ObjectGeometry, object_mesh, prepare_object
-from .resolve import resolve_colors
+from .resolve import resolve_image
 
 __all__ = ["render", "Frame", "rasterize_scene"]
 
@@ -134,10 +134,5 @@ def render(scene: Scene, *, width: Optional[int] = None, height: Optional[int] =
                             progress=progress)
     if progress:
         progress("shading pixels")
-    rgba = np.empty((frame.height, frame.width, 4), np.float32)
-    rgba[...] = np.asarray(scene.render.background, np.float32)
-    mask = frame.fragments.tri >= 0
-    if mask.any():
-        rgba[mask] = resolve_colors(frame, mask)
-    return Image(rgba=rgba[::-1].copy(), alpha=scene.render.background[3] < 1.0,
-                 info={"frame": frame})
+    rgba = resolve_image(frame, np.clip(scene.render.background, 0.0, 1.0))   # glClearColor clamps
+    return Image(rgba=rgba, alpha=scene.render.background[3] < 1.0, info={"frame": frame})

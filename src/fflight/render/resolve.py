@@ -4,7 +4,8 @@ smooth: primary and secondary interpolated perspective-correct from the three ve
 then summed (the secondary is added after texturing, and the sum clamped); flat: the
 colours of the triangle's last vertex (the provoking vertex); phong: position, normal and
 vertex colour interpolated, the normal renormalised, and the equation evaluated there.
-Back-facing triangles take the back colours when two-sided lighting is on.
+Back-facing triangles take the back colours when two-sided lighting is on.  The kernels
+are in :mod:`._kernels`; this module gathers their inputs.
 """
 
 from __future__ import annotations
@@ -13,23 +14,21 @@ import numpy as np
 
 from .._math import normalize
 from ..lighting import shade
+from . import _kernels
 
-__all__ = ["resolve_colors", "vertex_attributes", "CHUNK"]
-
-CHUNK = 1 << 20
-"""Pixels resolved at a time (bounds the temporaries for 4096² frames)."""
+__all__ = ["resolve_image", "vertex_attributes", "fragment_attributes"]
 
 
-def vertex_attributes(frame, pick) -> np.ndarray:
+def vertex_attributes(frame, pick, dtype=np.float32) -> np.ndarray:
     """(M, C) an attribute of every clipped vertex: ``pick(geometry)`` (N_k, C) per object,
-    concatenated, then clipped vertices made as (1 − t)·a[src0] + t·a[src1]."""
-    a = np.concatenate([np.asarray(pick(g), np.float64) for g in frame.objects])
+    concatenated, then the vertices clipping made as (1 − t)·a[src0] + t·a[src1]."""
+    a = np.concatenate([np.asarray(pick(g), dtype) for g in frame.objects])
     n = a.shape[0]
     new = frame.src[n:]
     if new.shape[0] == 0:
         return a
     t = frame.t[n:, None]
-    return np.concatenate([a, (1.0 - t) * a[new[:, 0]] + t * a[new[:, 1]]])
+    return np.concatenate([a, ((1.0 - t) * a[new[:, 0]] + t * a[new[:, 1]]).astype(dtype)])
 
 
 def _lit(result) -> np.ndarray:
@@ -37,70 +36,69 @@ def _lit(result) -> np.ndarray:
     return np.concatenate([result.primary[:, :4], result.secondary[:, :3]], axis=1)
 
 
-def _combine(c: np.ndarray) -> np.ndarray:
-    """(K, 7) interpolated primary + secondary → (K, 4) fragment colour, clamped."""
-    out = np.empty((c.shape[0], 4), np.float32)
-    out[:, :3] = np.clip(c[:, :3] + c[:, 4:7], 0.0, 1.0)
-    out[:, 3] = np.clip(c[:, 3], 0.0, 1.0)
-    return out
-
-
-def resolve_colors(frame, mask: np.ndarray) -> np.ndarray:
-    """(K, 4) float32 colours of the pixels where ``mask`` (GL window orientation) is set."""
-    tri = frame.fragments.tri[mask]
-    bary = frame.fragments.bary[mask].astype(np.float64)
+def _back_face(frame) -> np.ndarray:
+    """(T,) bool: the clipped triangles lit with the back material (two-sided lighting)."""
     two_side = any(g.lighting.light_model.two_side for g in frame.objects)
-    back = ~frame.front[tri] if two_side else np.zeros(tri.shape[0], bool)
-    out = np.empty((tri.shape[0], 4), np.float32)
-    if frame.shading == "phong":
-        _phong(frame, tri, bary, back, out)
+    return ~frame.front if two_side else np.zeros(frame.front.shape[0], bool)
+
+
+def fragment_attributes(frame, attr: np.ndarray):
+    """Interpolate a per-clipped-vertex attribute (M, C) at every covered pixel.
+
+    Returns ``(mask, values)``: mask (H, W) bool in GL orientation, values (K, C) in the
+    row-major order of the covered pixels.
+    """
+    tri = frame.fragments.tri
+    mask = tri >= 0
+    out = np.empty((int(mask.sum()), attr.shape[1]), attr.dtype)
+    _kernels.interpolate(tri[mask], frame.fragments.bary[mask], frame.tris, attr, out)
+    return mask, out
+
+
+def resolve_image(frame, background) -> np.ndarray:
+    """(H, W, 4) float32, top row first: the fragments' colours over the background."""
+    bg = np.asarray(background, np.float32)
+    tri = frame.fragments.tri
+    out = np.empty((frame.height, frame.width, 4), np.float32)
+    if not frame.objects:
+        out[...] = bg
         return out
-    front_c = _face_attributes(frame, "front")
-    back_c = _face_attributes(frame, "back") if two_side else None
-    for s in range(0, tri.shape[0], CHUNK):
-        sl = slice(s, s + CHUNK)
-        t, b, bk = tri[sl], bary[sl], back[sl]
-        if frame.shading == "flat":
-            v = frame.input_tris[frame.tri_src[t], 2]           # provoking vertex, before clipping
-            c = front_c[v]
-            if back_c is not None:
-                c[bk] = back_c[v[bk]]
-        else:
-            vs = frame.tris[t]                                   # (k, 3) clipped vertices
-            c = np.einsum("kj,kjc->kc", b, front_c[vs])
-            if back_c is not None and bk.any():
-                c[bk] = np.einsum("kj,kjc->kc", b[bk], back_c[vs[bk]])
-        out[sl] = _combine(c)
+    back_face = _back_face(frame)
+    two_side = bool(back_face.any())
+    if frame.shading == "phong":
+        _kernels.scatter(tri, _phong(frame, back_face), bg, out)
+        return out
+    none = np.zeros((0, 7), np.float32)
+    if frame.shading == "flat":
+        provoking = frame.input_tris[frame.tri_src, 2]          # the last vertex, before clipping
+        front_c = np.concatenate([_lit(g.front) for g in frame.objects]).astype(np.float32)
+        back_c = np.concatenate([_lit(g.back) for g in frame.objects]).astype(np.float32) if two_side else none
+        _kernels.resolve_flat(tri, provoking, front_c, back_c, back_face, bg, out)
+    else:
+        front_c = vertex_attributes(frame, lambda g: _lit(g.front))
+        back_c = vertex_attributes(frame, lambda g: _lit(g.back)) if two_side else none
+        _kernels.resolve_smooth(tri, frame.fragments.bary, frame.tris, front_c, back_c, back_face, bg, out)
     return out
 
 
-def _face_attributes(frame, face: str) -> np.ndarray:
-    """(M, 7) lit colours of every clipped vertex for ``face`` (flat shading reads only the
-    first N, the unclipped ones)."""
-    return vertex_attributes(frame, lambda g: _lit(g.front if face == "front" else g.back))
-
-
-def _phong(frame, tri, bary, back, out) -> None:
-    eye = vertex_attributes(frame, lambda g: g.eye)
-    normal = vertex_attributes(frame, lambda g: g.normal)
+def _phong(frame, back_face) -> np.ndarray:
+    """(K, 7) the equation evaluated at every covered pixel, per object and face."""
     has_colors = any(g.colors is not None for g in frame.objects)
-    colors = (vertex_attributes(frame, lambda g: g.colors if g.colors is not None
-                                else np.ones((g.eye.shape[0], 4))) if has_colors else None)
-    obj = frame.tri_object[tri]
-    for s in range(0, tri.shape[0], CHUNK):
-        sl = slice(s, s + CHUNK)
-        vs = frame.tris[tri[sl]]
-        b = bary[sl]
-        p = np.einsum("kj,kjc->kc", b, eye[vs])
-        n = normalize(np.einsum("kj,kjc->kc", b, normal[vs]))
-        col = np.einsum("kj,kjc->kc", b, colors[vs]) if colors is not None else None
-        o, bk = obj[sl], back[sl]
-        res = np.empty((vs.shape[0], 7))
-        for k, g in enumerate(frame.objects):
-            for face, sel in (("front", (o == k) & ~bk), ("back", (o == k) & bk)):
-                if not sel.any():
-                    continue
-                r = shade(g.lighting, p[sel].astype(np.float32), n[sel].astype(np.float32), face=face,
-                          colors=None if col is None or g.colors is None else col[sel])
-                res[sel] = _lit(r)
-        out[sl] = _combine(res)
+    attr = vertex_attributes(frame, lambda g: np.concatenate(
+        [g.eye[:, :3] / g.eye[:, 3:4], g.normal]
+        + ([g.colors if g.colors is not None else np.ones((g.eye.shape[0], 4))] if has_colors else []), axis=1))
+    mask, frag = fragment_attributes(frame, attr)
+    tri_k = frame.fragments.tri[mask]
+    obj, back = frame.tri_object[tri_k], back_face[tri_k]
+    position = np.ascontiguousarray(frag[:, :3])
+    normal = normalize(frag[:, 3:6]).astype(np.float32)
+    colors = frag[:, 6:10] if has_colors else None
+    values = np.empty((frag.shape[0], 7), np.float32)
+    for k, g in enumerate(frame.objects):
+        for face, sel in (("front", (obj == k) & ~back), ("back", (obj == k) & back)):
+            if not sel.any():
+                continue
+            r = shade(g.lighting, position[sel], normal[sel], face=face,
+                      colors=None if colors is None or g.colors is None else colors[sel])
+            values[sel] = _lit(r)
+    return values
