@@ -13,10 +13,11 @@ clamping maps NaN to 0).
 
 Layout.  The vertices are cut into blocks of :data:`BLOCK`; ``prange`` runs over a few
 tasks per thread, each owning one scratch row that holds its current block as a structure
-of arrays (V/V.w, n, VP_e and the nine light sums ΣA, ΣD, ΣS, each BLOCK long).  Per
-block the kernel loops over the lights, and for each light over the block's vertices in
-an innermost loop that is branch-free (selects, min/max) and touches one array at
-constant offsets, so LLVM vectorises it with no alias checks: 16 float32 (8 float64)
+of arrays (V/V.w, n, VP_e, the nine light sums ΣA, ΣD, ΣS and the current light's
+intermediate values, each BLOCK long).  Per block the kernel loops over the lights, and
+for each light over the block's vertices in three innermost loops (geometry; logarithms;
+exponentials and sums) that are branch-free (selects, min/max) and touch one array at
+constant offsets, so LLVM vectorises them with no alias checks: 16 float32 (8 float64)
 lanes with AVX-512, asked for by :func:`_wide_vectors` since LLVM's tuning for these CPUs
 otherwise stops at 256 bits.  Memory is O(N): the inputs, the two outputs and a few
 kilobytes per task.
