@@ -33,7 +33,7 @@ def _as_array(name: str, a, widths: tuple[int, ...], N: int | None) -> np.ndarra
 
 
 def shade(lighting: Lighting, positions, normals, *, face: str = "front", colors=None,
-          terms: bool = False, backend: str = "auto") -> ShadeResult:
+          terms: bool = False, backend: str = "auto", specular: str = "blinn") -> ShadeResult:
     """Light N eye-space vertices with the fixed-function lighting equation.
 
     Parameters
@@ -56,6 +56,9 @@ def shade(lighting: Lighting, positions, normals, *, face: str = "front", colors
         'reference' is the float64 NumPy specification; 'kernel' the numba kernel, in
         float32 when positions and normals are both float32 and float64 otherwise;
         'auto' takes the kernel from :data:`KERNEL_MIN_VERTICES` vertices up.
+    specular : 'blinn' or 'phong'
+        'blinn' is GL's half-vector term; 'phong' Phong's reflection vector, which is
+        **not GL** and is evaluated by the reference only.
 
     Returns
     -------
@@ -66,6 +69,8 @@ def shade(lighting: Lighting, positions, normals, *, face: str = "front", colors
         raise TypeError(f"shade: lighting must be a fflight.Lighting, not {type(lighting).__name__}")
     if face not in ("front", "back"):
         raise ValueError(f"shade: face must be 'front' or 'back', not {face!r}")
+    if specular not in ("blinn", "phong"):
+        raise ValueError(f"shade: specular must be 'blinn' or 'phong', not {specular!r}")
     if backend not in BACKENDS:
         raise ValueError(f"shade: backend must be one of {', '.join(BACKENDS)}, not {backend!r}")
     V = _as_array("positions", positions, (3, 4), None)
@@ -81,9 +86,9 @@ def shade(lighting: Lighting, positions, normals, *, face: str = "front", colors
             C = np.concatenate([C, np.ones((N, 1), C.dtype)], axis=1)
 
     use_kernel = backend == "kernel" or (backend == "auto" and N >= KERNEL_MIN_VERTICES)
-    if use_kernel and not terms:
+    if use_kernel and not terms and specular == "blinn":
         from ._dispatch import shade_kernel
         return shade_kernel(lighting, V, n, face=face, colors=C)
     if V.shape[1] == 3:
         V = np.concatenate([V, np.ones((N, 1))], axis=1)
-    return shade_reference(lighting, V, n, face=face, colors=C, terms=terms)
+    return shade_reference(lighting, V, n, face=face, colors=C, terms=terms, specular=specular)

@@ -20,6 +20,10 @@ with ``u ⊙ v = max(u·v, 0)`` and, per light i,
 Each colour is clamped to [0, 1] after the sum; alpha is d_cm's alpha.  With
 separate_specular_color the specular sum is the secondary colour.
 
+``specular="phong"`` swaps Blinn's (n ⊙ ĥ_i)^s_rm for Phong's (R_i ⊙ VP_e)^s_rm with
+R_i = 2(n·VP_pli)n − VP_pli, the model the notes derive first.  That is **not GL**; it is
+there to compare the two.
+
 Degenerate geometry is defined so that finite input never gives NaN (see
 :mod:`fflight.lighting.degenerate`): normalize(0) = 0, and an attenuation denominator
 below :data:`~fflight.lighting.degenerate.DEN_MIN` is taken as DEN_MIN.
@@ -51,7 +55,7 @@ def _odot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def shade_reference(lighting: Lighting, positions: np.ndarray, normals: np.ndarray, *,
                     face: str = "front", colors: np.ndarray | None = None,
-                    terms: bool = False) -> ShadeResult:
+                    terms: bool = False, specular: str = "blinn") -> ShadeResult:
     """Evaluate the lighting equation for N eye-space vertices, in float64.
 
     Parameters
@@ -68,6 +72,8 @@ def shade_reference(lighting: Lighting, positions: np.ndarray, normals: np.ndarr
         Vertex colours for GL_COLOR_MATERIAL.
     terms : bool
         Also return every term (:class:`~fflight.lighting.result.Terms`).
+    specular : 'blinn' or 'phong'
+        GL's half-vector specular (the default), or Phong's reflection vector (not GL).
 
     The inputs are expected already checked (shape, finiteness) by :func:`fflight.shade`.
     """
@@ -115,8 +121,12 @@ def shade_reference(lighting: Lighting, positions: np.ndarray, normals: np.ndarr
 
         n_dot_VP = _odot(n, VP_pli)
         f_i = (n_dot_VP != 0.0).astype(np.float64)
-        h_hat = normalize(VP_pli + VP_e)
-        n_dot_h = _odot(n, h_hat)
+        if specular == "phong":                     # not GL: R_i = 2(n·VP_pli)n − VP_pli
+            R_i = 2.0 * _dot(n, VP_pli)[:, None] * n - VP_pli
+            n_dot_h = _odot(R_i, VP_e)              # R_i ⊙ VP_e stands in for n ⊙ ĥ_i
+        else:
+            h_hat = normalize(VP_pli + VP_e)
+            n_dot_h = _odot(n, h_hat)
         spec_i = f_i * np.power(n_dot_h, s_rm)      # f_i · (n ⊙ ĥ_i)^s_rm, 0⁰ = 1
 
         w = (att_i * spot_i)[:, None]
@@ -147,5 +157,5 @@ def shade_reference(lighting: Lighting, positions: np.ndarray, normals: np.ndarr
                   ambient=A, diffuse=D, specular=S,
                   att=stack(att_l, (N,)), spot=stack(spot_l, (N,)), n_dot_VP=stack(ndvp_l, (N,)),
                   n_dot_h=stack(ndh_l, (N,)), f=stack(f_l, (N,)), spec=stack(spec_l, (N,)),
-                  light_index=tuple(index))
+                  light_index=tuple(index), specular_model=specular)
     return ShadeResult(primary=primary, secondary=secondary, terms=t)

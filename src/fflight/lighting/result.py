@@ -32,6 +32,8 @@ class Terms:
     ``f``          (L, N)      f_i, 1.0 or 0.0
     ``spec``       (L, N)      f_i · (n ⊙ ĥ_i)^s_rm
     =============  ==========  ====================================================
+
+    With ``specular_model == "phong"`` (not GL) ``n_dot_h`` holds R_i ⊙ VP_e instead.
     """
 
     e_cm: np.ndarray
@@ -46,6 +48,7 @@ class Terms:
     f: np.ndarray
     spec: np.ndarray
     light_index: tuple[int, ...]
+    specular_model: str = "blinn"
 
     @property
     def unclamped(self) -> np.ndarray:

@@ -63,7 +63,7 @@ def _check_size(name: str, value: int) -> int:
 
 
 def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Optional[int] = None,
-                    shading: Optional[str] = None, meshes=None,
+                    shading: Optional[str] = None, meshes=None, specular: str = "blinn",
                     progress: Optional[Callable[[str], None]] = None) -> Frame:
     """Run every stage up to and including rasterisation; see :func:`render`."""
     from ..errors import FflightError, SceneError
@@ -73,6 +73,8 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
     shading = settings.shading if shading is None else shading
     if shading not in SHADINGS:
         raise SceneError("render.shading", shading, "allowed values are " + ", ".join(map(repr, SHADINGS)))
+    if specular not in ("blinn", "phong"):
+        raise SceneError("specular", specular, "allowed values are 'blinn' (GL) and 'phong' (not GL)")
     step = progress or (lambda _msg: None)
 
     view = scene.camera.view_matrix()
@@ -85,7 +87,7 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
         except FflightError as e:
             raise e.with_prefix(f"objects[{k}]") from None
         lighting = place_lights(scene.lighting(k), view)       # glLight after gluLookAt
-        g = prepare_object(mesh, view @ obj.model_matrix(), projection, lighting, settings, shading)
+        g = prepare_object(mesh, view @ obj.model_matrix(), projection, lighting, settings, shading, specular)
         objects.append(g)
         offsets.append(offsets[-1] + g.eye.shape[0])
         tri_obj.append(np.full(g.faces.shape[0], k, np.int32))
@@ -121,18 +123,25 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
 
 
 def render(scene: Scene, *, width: Optional[int] = None, height: Optional[int] = None,
-           shading: Optional[str] = None, meshes=None,
+           shading: Optional[str] = None, meshes=None, terms: bool = False, specular: str = "blinn",
            progress: Optional[Callable[[str], None]] = None) -> Image:
     """Render ``scene`` as a fixed-function GL 2.1 program with the same calls would.
 
     ``width``, ``height`` and ``shading`` override the scene's ``[render]`` values;
     ``meshes`` (one :class:`~fflight.scene.mesh.Mesh` per object) skips loading them.
+    ``terms=True`` also computes every term of the equation per pixel (``image.terms``).
+    ``specular="phong"`` uses Phong's reflection-vector specular, which is not GL.
     Returns an :class:`~fflight.Image` whose ``rgba`` is (H, W, 4) float32 in [0, 1], top
     row first.
     """
     frame = rasterize_scene(scene, width=width, height=height, shading=shading, meshes=meshes,
-                            progress=progress)
+                            specular=specular, progress=progress)
     if progress:
         progress("shading pixels")
     rgba = resolve_image(frame, np.clip(scene.render.background, 0.0, 1.0))   # glClearColor clamps
-    return Image(rgba=rgba, alpha=scene.render.background[3] < 1.0, info={"frame": frame})
+    term_images = None
+    if terms:
+        from .terms import term_images as _term_images
+        term_images = _term_images(frame, scene)
+    return Image(rgba=rgba, alpha=scene.render.background[3] < 1.0, terms=term_images,
+                 info={"frame": frame, "scene": scene, "specular": specular})

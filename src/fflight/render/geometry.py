@@ -65,13 +65,15 @@ class ObjectGeometry:
     colors: Optional[np.ndarray]
     front: Optional[ShadeResult]
     back: Optional[ShadeResult]
+    specular: str = "blinn"
 
 
 def prepare_object(mesh, modelview: np.ndarray, projection: np.ndarray, lighting: Lighting,
-                   settings: RenderSettings, shading: str) -> ObjectGeometry:
+                   settings: RenderSettings, shading: str, specular: str = "blinn") -> ObjectGeometry:
     """Transform and (for smooth and flat shading) light one mesh's vertices.
 
-    ``lighting`` has its lights in eye coordinates already.
+    ``lighting`` has its lights in eye coordinates already.  ``specular="phong"`` uses
+    Phong's reflection-vector specular (not GL; the reference evaluates it).
     """
     eye = transform_positions(modelview, mesh.positions)
     normal = transform_normals(modelview, mesh.normals, normalize_=settings.normalize,
@@ -86,8 +88,8 @@ def prepare_object(mesh, modelview: np.ndarray, projection: np.ndarray, lighting
         # float32 in the kernel: far inside the 1/255 of the picture (the kernel agrees
         # with the float64 reference to 2e-5).
         e32, n32 = eye.astype(np.float32), normal.astype(np.float32)
-        front = shade(lighting, e32, n32, face="front", colors=colors)
+        front = shade(lighting, e32, n32, face="front", colors=colors, specular=specular)
         if lighting.light_model.two_side:
-            back = shade(lighting, e32, n32, face="back", colors=colors)
+            back = shade(lighting, e32, n32, face="back", colors=colors, specular=specular)
     return ObjectGeometry(eye=eye, normal=normal, clip=clip, faces=np.asarray(mesh.faces, np.int64),
-                          lighting=lighting, colors=colors, front=front, back=back)
+                          lighting=lighting, colors=colors, front=front, back=back, specular=specular)

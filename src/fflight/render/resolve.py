@@ -98,7 +98,7 @@ def _phong(frame, back_face) -> np.ndarray:
         for face, sel in (("front", (obj == k) & ~back), ("back", (obj == k) & back)):
             if not sel.any():
                 continue
-            r = shade(g.lighting, position[sel], normal[sel], face=face,
+            r = shade(g.lighting, position[sel], normal[sel], face=face, specular=g.specular,
                       colors=None if colors is None or g.colors is None else colors[sel])
             values[sel] = _lit(r)
     return values
