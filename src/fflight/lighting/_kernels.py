@@ -140,8 +140,12 @@ def _wide_vectors():
 @intrinsic
 def _wide_vectors_ir(typingctx):
     def codegen(context, builder, sig, args):
-        # llvmlite only lets known attribute names through .add(); this is a string attribute
-        set.add(builder.function.attributes, '"prefer-vector-width"="512"')
+        # llvmlite only lets known attribute names through .add(); this is a string attribute.
+        # Should a later llvmlite store attributes otherwise, the kernel just stays at 256 bits.
+        try:
+            set.add(builder.function.attributes, '"prefer-vector-width"="512"')
+        except TypeError:  # pragma: no cover
+            pass
         return context.get_dummy_value()
 
     return types.none(), codegen
