@@ -85,3 +85,19 @@ def test_place_light_position_by_m_direction_by_upper_3x3():
 def test_transform_positions():
     p = transform_positions(translate(0, 0, -5), [[1, 2, 3]])
     np.testing.assert_allclose(p, [[1, 2, -2, 1]])
+
+
+def test_vertex_stage_kernel_equals_numpy():
+    from fflight.transform import perspective, vertex_stage
+    rng = np.random.default_rng(7)
+    m = translate(0.5, -1, -4) @ rotate(33, 1, 2, 3) @ scale(1.5, 0.5, 2.0)
+    p = perspective(50, 1.3, 0.5, 20)
+    pos, nrm = rng.normal(size=(500, 3)), rng.normal(size=(500, 3))
+    nrm[0] = 0.0
+    for norm, resc in ((False, False), (True, False), (False, True), (True, True)):
+        eye, eye32, n32, clip = vertex_stage(m, p, pos, nrm, normalize_=norm, rescale=resc)
+        np.testing.assert_allclose(eye, transform_positions(m, pos), atol=1e-12)
+        np.testing.assert_allclose(clip, transform_positions(m, pos) @ p.T, atol=1e-12)
+        np.testing.assert_allclose(eye32, eye[:, :3], rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(n32, transform_normals(m, nrm, normalize_=norm, rescale=resc), rtol=1e-6, atol=1e-6)
+        assert not np.isnan(n32).any()

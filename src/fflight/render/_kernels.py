@@ -10,15 +10,16 @@ from numba import njit, prange
 
 
 @njit(cache=True, parallel=True)
-def resolve_smooth(tri, bary, tris, front_c, back_c, back_face, background, out):
+def resolve_smooth(tri, bary, tris, fp, fs, bp, bs, back_face, background, out):
     """Gouraud: out = clamp(Σ_k bary_k·primary_k + Σ_k bary_k·secondary_k) per covered pixel.
 
-    tri (H, W) int32, bary (H, W, 3) float32, tris (T, 3) int64 clipped triangles,
-    front_c / back_c (M, 7) float32 per clipped vertex (primary RGBA, secondary RGB;
-    back_c may have 0 rows), back_face (T,) bool, background (4,) float32, out (H, W, 4).
+    tri (H, W) int32, bary (H, W, 3) float32, tris (T, 3) int64 clipped triangles;
+    fp, fs / bp, bs (M, 4) float32 front / back primary and secondary colours per clipped
+    vertex (the back ones may have 0 rows); back_face (T,) bool; background (4,) float32;
+    out (H, W, 4).
     """
     H, W = tri.shape
-    use_back = back_c.shape[0] > 0
+    use_back = bp.shape[0] > 0
     for y in prange(H):
         row = H - 1 - y
         for x in range(W):
@@ -27,22 +28,24 @@ def resolve_smooth(tri, bary, tris, front_c, back_c, back_face, background, out)
                 for c in range(4):
                     out[row, x, c] = background[c]
                 continue
-            src = back_c if (use_back and back_face[t]) else front_c
+            back = use_back and back_face[t]
+            p = bp if back else fp
+            s = bs if back else fs
             i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
             b0, b1, b2 = bary[y, x, 0], bary[y, x, 1], bary[y, x, 2]
             for c in range(3):
-                v = (b0 * src[i0, c] + b1 * src[i1, c] + b2 * src[i2, c]
-                     + b0 * src[i0, 4 + c] + b1 * src[i1, 4 + c] + b2 * src[i2, 4 + c])
+                v = (b0 * p[i0, c] + b1 * p[i1, c] + b2 * p[i2, c]
+                     + b0 * s[i0, c] + b1 * s[i1, c] + b2 * s[i2, c])
                 out[row, x, c] = min(max(v, 0.0), 1.0)
-            a = b0 * src[i0, 3] + b1 * src[i1, 3] + b2 * src[i2, 3]
+            a = b0 * p[i0, 3] + b1 * p[i1, 3] + b2 * p[i2, 3]
             out[row, x, 3] = min(max(a, 0.0), 1.0)
 
 
 @njit(cache=True, parallel=True)
-def resolve_flat(tri, provoking, front_c, back_c, back_face, background, out):
+def resolve_flat(tri, provoking, fp, fs, bp, bs, back_face, background, out):
     """Flat: every pixel of triangle t takes vertex provoking[t]'s colours (front or back)."""
     H, W = tri.shape
-    use_back = back_c.shape[0] > 0
+    use_back = bp.shape[0] > 0
     for y in prange(H):
         row = H - 1 - y
         for x in range(W):
@@ -51,11 +54,13 @@ def resolve_flat(tri, provoking, front_c, back_c, back_face, background, out):
                 for c in range(4):
                     out[row, x, c] = background[c]
                 continue
-            src = back_c if (use_back and back_face[t]) else front_c
+            back = use_back and back_face[t]
+            p = bp if back else fp
+            s = bs if back else fs
             v = provoking[t]
             for c in range(3):
-                out[row, x, c] = min(max(src[v, c] + src[v, 4 + c], 0.0), 1.0)
-            out[row, x, 3] = min(max(src[v, 3], 0.0), 1.0)
+                out[row, x, c] = min(max(p[v, c] + s[v, c], 0.0), 1.0)
+            out[row, x, 3] = min(max(p[v, 3], 0.0), 1.0)
 
 
 @njit(cache=True, parallel=True)

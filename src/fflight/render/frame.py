@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Callable, Optional
 
@@ -49,10 +50,21 @@ class Frame:
     src: np.ndarray
     t: np.ndarray
     win: np.ndarray
-    tri_object: np.ndarray
-    tri_index: np.ndarray
+    tri_start: np.ndarray
     front: np.ndarray
     fragments: object
+
+    @functools.cached_property
+    def tri_object(self) -> np.ndarray:
+        """(T,) int64 the object each clipped triangle belongs to."""
+        if len(self.objects) == 1:
+            return np.zeros(self.tri_src.shape[0], np.int64)
+        return np.searchsorted(self.tri_start[1:], self.tri_src, side="right")
+
+    @functools.cached_property
+    def tri_index(self) -> np.ndarray:
+        """(T,) int64 each clipped triangle's index among its object's own triangles."""
+        return self.tri_src - self.tri_start[self.tri_object]
 
 
 def _check_size(name: str, value: int) -> int:
@@ -79,7 +91,7 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
 
     view = scene.camera.view_matrix()
     projection = scene.camera.projection_matrix(W / H)
-    objects, offsets, tri_obj = [], [0], []
+    objects, offsets = [], [0]
     for k, obj in enumerate(scene.objects):
         step(f"lighting object {k}")
         try:
@@ -90,14 +102,14 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
         g = prepare_object(mesh, view @ obj.model_matrix(), projection, lighting, settings, shading, specular)
         objects.append(g)
         offsets.append(offsets[-1] + g.eye.shape[0])
-        tri_obj.append(np.full(g.faces.shape[0], k, np.int32))
 
-    if objects:
+    if len(objects) == 1:
+        clip, tris = objects[0].clip, objects[0].faces
+    elif objects:
         clip = np.concatenate([g.clip for g in objects])
         tris = np.concatenate([g.faces + offsets[k] for k, g in enumerate(objects)])
-        tri_object_in = np.concatenate(tri_obj)
     else:
-        clip, tris, tri_object_in = np.zeros((0, 4)), np.zeros((0, 3), np.int64), np.zeros(0, np.int32)
+        clip, tris = np.zeros((0, 4)), np.zeros((0, 3), np.int64)
     tri_start = np.cumsum([0] + [g.faces.shape[0] for g in objects])
 
     step("clipping")
@@ -109,8 +121,6 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
     kept = np.arange(cm.tris.shape[0]) if keep is None else np.flatnonzero(keep)
     step("rasterising")
     frags = rasterize(win, cm.tris[kept], W, H, depth_test=settings.depth_test)
-    tri_object = tri_object_in[cm.tri_src]
-    tri_index = cm.tri_src - tri_start[tri_object]
     # Express the fragments' triangle ids in the full clipped list.
     if keep is not None:
         t = frags.tri
@@ -119,7 +129,7 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
         frags = type(frags)(tri=full, bary=frags.bary, depth=frags.depth)
     return Frame(width=W, height=H, shading=shading, objects=tuple(objects),
                  vertex_offset=np.asarray(offsets), input_tris=tris, tri_src=cm.tri_src, tris=cm.tris, src=cm.src, t=cm.t, win=win,
-                 tri_object=tri_object, tri_index=tri_index, front=front, fragments=frags)
+                 tri_start=tri_start, front=front, fragments=frags)
 
 
 def render(scene: Scene, *, width: Optional[int] = None, height: Optional[int] = None,

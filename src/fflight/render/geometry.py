@@ -13,7 +13,7 @@ import numpy as np
 from ..lighting import ShadeResult, shade
 from ..scene.document import BUILTIN_MESHES, RenderSettings, SceneObject
 from ..state import Lighting
-from ..transform import transform_normals, transform_positions
+from ..transform import vertex_stage
 
 __all__ = ["ObjectGeometry", "object_mesh", "prepare_object"]
 
@@ -75,10 +75,8 @@ def prepare_object(mesh, modelview: np.ndarray, projection: np.ndarray, lighting
     ``lighting`` has its lights in eye coordinates already.  ``specular="phong"`` uses
     Phong's reflection-vector specular (not GL; the reference evaluates it).
     """
-    eye = transform_positions(modelview, mesh.positions)
-    normal = transform_normals(modelview, mesh.normals, normalize_=settings.normalize,
-                               rescale=settings.rescale_normal)
-    clip = eye @ projection.T
+    eye, e32, n32, clip = vertex_stage(modelview, projection, mesh.positions, mesh.normals,
+                                       normalize_=settings.normalize, rescale=settings.rescale_normal)
     colors = None
     if lighting.color_material is not None:
         # GL's current colour is (1, 1, 1, 1) when the mesh has no vertex colours
@@ -87,9 +85,8 @@ def prepare_object(mesh, modelview: np.ndarray, projection: np.ndarray, lighting
     if shading != "phong":
         # float32 in the kernel: far inside the 1/255 of the picture (the kernel agrees
         # with the float64 reference to 2e-5).
-        e32, n32 = eye.astype(np.float32), normal.astype(np.float32)
         front = shade(lighting, e32, n32, face="front", colors=colors, specular=specular)
         if lighting.light_model.two_side:
             back = shade(lighting, e32, n32, face="back", colors=colors, specular=specular)
-    return ObjectGeometry(eye=eye, normal=normal, clip=clip, faces=np.asarray(mesh.faces, np.int64),
+    return ObjectGeometry(eye=eye, normal=n32, clip=clip, faces=np.asarray(mesh.faces, np.int64),
                           lighting=lighting, colors=colors, front=front, back=back, specular=specular)

@@ -22,7 +22,8 @@ __all__ = ["resolve_image", "vertex_attributes", "fragment_attributes"]
 def vertex_attributes(frame, pick, dtype=np.float32) -> np.ndarray:
     """(M, C) an attribute of every clipped vertex: ``pick(geometry)`` (N_k, C) per object,
     concatenated, then the vertices clipping made as (1 − t)·a[src0] + t·a[src1]."""
-    a = np.concatenate([np.asarray(pick(g), dtype) for g in frame.objects])
+    parts = [np.asarray(pick(g), dtype) for g in frame.objects]
+    a = parts[0] if len(parts) == 1 else np.concatenate(parts)
     n = a.shape[0]
     new = frame.src[n:]
     if new.shape[0] == 0:
@@ -68,16 +69,23 @@ def resolve_image(frame, background) -> np.ndarray:
     if frame.shading == "phong":
         _kernels.scatter(tri, _phong(frame, back_face), bg, out)
         return out
-    none = np.zeros((0, 7), np.float32)
+    colours = []
+    for face in ("front", "back"):
+        if face == "back" and not two_side:
+            colours += [np.zeros((0, 4), np.float32)] * 2
+            continue
+        for part in ("primary", "secondary"):
+            pick = lambda g: getattr(g.front if face == "front" else g.back, part)  # noqa: E731
+            if frame.shading == "flat":           # the provoking vertices are never made by clipping
+                arrays = [np.asarray(pick(g), np.float32) for g in frame.objects]
+                colours.append(arrays[0] if len(arrays) == 1 else np.concatenate(arrays))
+            else:
+                colours.append(vertex_attributes(frame, pick))
     if frame.shading == "flat":
         provoking = frame.input_tris[frame.tri_src, 2]          # the last vertex, before clipping
-        front_c = np.concatenate([_lit(g.front) for g in frame.objects]).astype(np.float32)
-        back_c = np.concatenate([_lit(g.back) for g in frame.objects]).astype(np.float32) if two_side else none
-        _kernels.resolve_flat(tri, provoking, front_c, back_c, back_face, bg, out)
+        _kernels.resolve_flat(tri, provoking, *colours, back_face, bg, out)
     else:
-        front_c = vertex_attributes(frame, lambda g: _lit(g.front))
-        back_c = vertex_attributes(frame, lambda g: _lit(g.back)) if two_side else none
-        _kernels.resolve_smooth(tri, frame.fragments.bary, frame.tris, front_c, back_c, back_face, bg, out)
+        _kernels.resolve_smooth(tri, frame.fragments.bary, frame.tris, *colours, back_face, bg, out)
     return out
 
 

@@ -11,7 +11,7 @@ from .._math import normalize
 from ..state import Light, Lighting
 
 __all__ = ["normal_matrix", "rescale_factor", "normalize", "transform_positions",
-           "transform_normals", "place_light", "place_lights"]
+           "transform_normals", "place_light", "place_lights", "vertex_stage"]
 
 
 def normal_matrix(modelview: np.ndarray) -> np.ndarray:
@@ -69,3 +69,26 @@ def place_lights(lighting: Lighting, view: np.ndarray) -> Lighting:
     eye = np.eye(4)
     lights = tuple(place_light(light, view if light.space == "world" else eye) for light in lighting.lights)
     return dataclasses.replace(lighting, lights=lights)
+
+
+def vertex_stage(modelview: np.ndarray, projection: np.ndarray, positions: np.ndarray,
+                 normals: np.ndarray, *, normalize_: bool = False, rescale: bool = False):
+    """The whole per-vertex transform in one parallel pass (the renderer's fast path).
+
+    Returns ``(eye, eye32, normal32, clip)``: eye (N, 4) float64 = M·p, eye32 (N, 3)
+    float32 = eye.xyz/eye.w, normal32 (N, 3) float32 as :func:`transform_normals`, and
+    clip (N, 4) float64 = P·eye (gl_Position).  Equal to the NumPy functions above up to
+    rounding (tested).
+    """
+    from . import _kernels
+    p = np.ascontiguousarray(positions, dtype=np.float64)
+    nrm = np.ascontiguousarray(normals, dtype=np.float64)
+    N = p.shape[0]
+    eye, clip = np.empty((N, 4)), np.empty((N, 4))
+    eye32, normal32 = np.empty((N, 3), np.float32), np.empty((N, 3), np.float32)
+    m = np.ascontiguousarray(modelview, dtype=np.float64)
+    _kernels.vertex_stage(p, nrm, m, np.ascontiguousarray(normal_matrix(m)),
+                          np.ascontiguousarray(projection, dtype=np.float64),
+                          rescale_factor(m) if rescale else 1.0, bool(normalize_),
+                          eye, eye32, normal32, clip)
+    return eye, eye32, normal32, clip
