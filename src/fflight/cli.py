@@ -39,6 +39,10 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--width", type=int, help="override render.width")
     r.add_argument("--height", type=int, help="override render.height")
     r.add_argument("--shading", choices=("smooth", "flat", "phong"), help="override render.shading")
+    r.add_argument("--specular", choices=("blinn", "phong"), default="blinn",
+                   help="blinn: GL's half vector (default); phong: Phong's reflection vector, NOT GL")
+    r.add_argument("--terms", metavar="DIR", help="also write one PNG per term of the equation, and sheet.png, "
+                                                  "into DIR")
     r.set_defaults(run=_cmd_render)
     return p
 
@@ -56,11 +60,18 @@ def _cmd_render(args) -> int:
     scene = _load(args.scene)
     out = Path(args.output) if args.output else Path(f"{scene.name}.png")
     with progress_reporter() as step:
-        image = render(scene, width=args.width, height=args.height, shading=args.shading, progress=step)
+        image = render(scene, width=args.width, height=args.height, shading=args.shading, progress=step,
+                       specular=args.specular, terms=args.terms is not None)
         step("writing " + str(out))
         image.save(out)
+        if args.terms is not None:
+            step("writing the term images")
+            paths = image.terms.save(args.terms)
     h, w = image.shape[:2]
-    print(f"wrote {out} ({w}×{h}, {'RGBA' if image.alpha else 'RGB'})")
+    print(f"wrote {out} ({w}×{h}, {'RGBA' if image.alpha else 'RGB'})"
+          + (", specular: Phong, NOT GL" if args.specular == "phong" else ""))
+    if args.terms is not None:
+        print(f"wrote {len(paths)} files into {args.terms} (sheet.png: every term in one picture)")
     return 0
 
 
