@@ -44,6 +44,25 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--terms", metavar="DIR", help="also write one PNG per term of the equation, and sheet.png, "
                                                   "into DIR")
     r.set_defaults(run=_cmd_render)
+
+    from . import compare, plot
+    from .explain import cli as explain_cli
+    e = sub.add_parser("explain", help="the equation at a pixel of a render, or at one eye-space vertex",
+                       description="Explain how the lighting equation made a pixel's colour (--pixel X Y, "
+                                   "y down from the top-left) or a vertex's (--position, --normal): every "
+                                   "symbol's value substituted, light by light.")
+    explain_cli.add_arguments(e)
+    e.set_defaults(run=explain_cli.cli_explain)
+    pl = sub.add_parser("plot", help="plot att_i, spot_i and the specular lobe of a scene",
+                        description="Plot, per light, att_i against distance and spot_i against the angle "
+                                    "from the spot axis, and the specular lobe for the scene's shininess values.")
+    plot.add_arguments(pl)
+    pl.set_defaults(run=plot.cli_plot)
+    c = sub.add_parser("compare", help="render a scene two ways side by side (--specular: Blinn vs Phong)",
+                       description="Render SCENE with Blinn's (GL) and Phong's (not GL) specular side by side "
+                                   "(--specular), or smooth, flat and phong shading (--shading).")
+    compare.add_arguments(c)
+    c.set_defaults(run=compare.cli_compare)
     return p
 
 
