@@ -90,7 +90,7 @@ def _light_rows(d: dict, e: dict) -> list:
         rows.append((f"R_{i}", f"2(n·VP_pl{i})n − VP_pl{i}", vec(e["R"]), NOT_GL))
         dot, pw = f"R_{i}⊙VP_e", f"(R_{i}⊙VP_e)^s_rm"
     else:
-        rows.append((f"ĥ_{i}", f"normalize(VP_pl{i} + VP_e)", vec(e["h_hat"]), "half vector (Blinn, GL)"))
+        rows.append((f"ĥ_{i}", f"normalize(VP_pl{i} + VP_e)", vec(e["h_hat"]), "the half vector (Blinn, as GL)"))
         dot, pw = f"n⊙ĥ_{i}", f"(n⊙ĥ_{i})^s_rm"
     rows.append((dot, "", n(e["n_dot_h"]), NOT_GL if phong else ""))
     rows.append((pw, f"{n(e['n_dot_h'])}^{n(s_rm)}", n(e["n_dot_h_pow"]), "specular lobe"))
@@ -128,9 +128,11 @@ def vertex_sections(d: dict, prefix: str = "", brief: bool = False) -> list:
         rows += [("primary", "e_cm + a_cm∗a_cs + Σ_i att_i·spot_i·(ambient + diffuse)", vec(d["primary_sum"]),
                   "separate_specular_color"),
                  ("secondary", "Σ_i att_i·spot_i·specular", vec(d["secondary_sum"]), "separate_specular_color")]
-    rows += [("primary", "clamp", vec(d["primary"]), "clamped to [0, 1]; alpha is d_cm's alpha")]
-    if d["separate_specular"]:
-        rows.append(("secondary", "clamp", vec(d["secondary"][:3]), "clamped to [0, 1]"))
+    sep = d["separate_specular"]
+    rows += [("primary", "clamp(primary)" if sep else "clamp(c)", vec(d["primary"]),
+              "clamped to [0, 1]; alpha is d_cm's alpha")]
+    if sep:
+        rows.append(("secondary", "clamp(secondary)", vec(d["secondary"][:3]), "clamped to [0, 1]"))
     rows.append(("colour", "primary + secondary, clamped" if d["separate_specular"] else "", vec(d["color"]),
                  "the lit colour"))
     if d["disabled_lights"]:
