@@ -43,7 +43,18 @@ def _parser() -> argparse.ArgumentParser:
                    help="blinn: GL's half vector (default); phong: Phong's reflection vector, NOT GL")
     r.add_argument("--terms", metavar="DIR", help="also write one PNG per term of the equation, and sheet.png, "
                                                   "into DIR")
+    r.add_argument("--backend", choices=("auto", "gl", "cpu"), default="auto",
+                   help="gl: the generated GLSL through moderngl; cpu: fflight's own rasteriser; "
+                        "auto (default): gl where a GL context can be had, else cpu (--terms and "
+                        "--specular phong always use cpu)")
     r.set_defaults(run=_cmd_render)
+
+    from .glsl.cli import add_arguments as add_glsl_arguments
+    g = sub.add_parser("glsl", help="print or write the GLSL that reproduces a scene's lighting",
+                       description="Generate the vertex and fragment shaders (and their uniform values) "
+                                   "that reproduce SCENE's fixed-function lighting.")
+    add_glsl_arguments(g)
+    g.set_defaults(run=_cmd_glsl)
 
     from . import compare, plot
     from .explain import cli as explain_cli
@@ -63,7 +74,21 @@ def _parser() -> argparse.ArgumentParser:
                                    "(--specular), or smooth, flat and phong shading (--shading).")
     compare.add_arguments(c)
     c.set_defaults(run=compare.cli_compare)
+
+    t = sub.add_parser("tutor", help="the interactive lights-and-materials tutor, in the browser",
+                       description="Serve the tutor page for SCENE (default: one teapot and one light) "
+                                   "and print its URL. Ctrl-C stops it.")
+    t.add_argument("scene", nargs="?", help="a scene file (TOML or JSON) to start from")
+    t.add_argument("--host", default="127.0.0.1", help="the address to listen on (default: 127.0.0.1)")
+    t.add_argument("--port", type=int, default=8000, help="the port (default: 8000; 0: any free port)")
+    t.add_argument("--open", action="store_true", help="open the page in the default browser")
+    t.set_defaults(run=_cmd_tutor)
     return p
+
+
+def _cmd_tutor(args) -> int:
+    from .tutor import serve
+    return serve(args.scene, host=args.host, port=args.port, open_browser=args.open)
 
 
 def _load(scene_arg):
@@ -71,16 +96,26 @@ def _load(scene_arg):
     return load_scene(scene_arg) if scene_arg else demo_scene()
 
 
+def _cmd_glsl(args) -> int:
+    from .glsl import cli_glsl
+    return cli_glsl(args)
+
+
 def _cmd_render(args) -> int:
     from pathlib import Path
 
     from ._progress import progress_reporter
-    from .render import render
+    from .glsl import render_backend
     scene = _load(args.scene)
     out = Path(args.output) if args.output else Path(f"{scene.name}.png")
+    cpu_only = args.terms is not None or args.specular == "phong"
+    if cpu_only and args.backend == "gl":
+        raise ValueError("--terms and --specular phong need --backend cpu (or auto)")
+    backend = "cpu" if cpu_only else args.backend
     with progress_reporter() as step:
-        image = render(scene, width=args.width, height=args.height, shading=args.shading, progress=step,
-                       specular=args.specular, terms=args.terms is not None)
+        image = render_backend(scene, backend, width=args.width, height=args.height, shading=args.shading,
+                               progress=step, **({"specular": args.specular, "terms": args.terms is not None}
+                                                 if backend == "cpu" else {}))
         step("writing " + str(out))
         image.save(out)
         if args.terms is not None:
