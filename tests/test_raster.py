@@ -68,7 +68,8 @@ def assert_frags_equal(frags, ref):
     bad = np.argwhere(frags.tri != tri)
     assert bad.size == 0, f"{len(bad)} pixels differ on tri, first (y, x) = {bad[:5].tolist()}"
     err = np.abs(frags.bary - bary)
-    assert err.max() <= 1e-6, f"bary differs by {err.max()} at {np.unravel_index(err.argmax(), err.shape)}"
+    where = np.unravel_index(err.argmax(), err.shape)
+    assert err.max() <= 1e-6, f"bary differs by {err.max()} at {where}"
     np.testing.assert_array_equal(frags.depth, depth)
 
 
@@ -157,12 +158,13 @@ def test_clip_near_and_far_pentagon_keeps_winding():
     z, w = cm.clip[:, 2], cm.clip[:, 3]
     used = np.unique(cm.tris)
     assert np.all(np.abs(z[used]) <= w[used] + 1e-15)
-    # same (clockwise) winding as the input, and the fan covers the clipped pentagon:
-    # area of triangle minus the two cut corners = 1/2 - 1/18 - 1/9... in the xy plane
+    # same (clockwise) winding as the input, and the fan covers the clipped pentagon
+    # (w = 1, so the xy plane is the screen)
     area = signed_area(cm.clip, cm.tris)
     assert signed_area(clip, [[0, 1, 2]])[0] < 0 and np.all(area < 0)
     poly = np.array([[0, third], [0, 2 * third], [2 * third, third], [1, 0], [2 * third, 0]])
-    shoelace = 0.5 * np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1])
+    x, y = poly.T
+    shoelace = 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
     np.testing.assert_allclose(area.sum(), shoelace, atol=1e-15)
 
 
@@ -485,7 +487,8 @@ def test_pure_python_kernels_match():
         "win = np.column_stack([rng.uniform(-2, 26, (12, 2)), rng.uniform(0, 1, 12),"
         " rng.uniform(0.5, 2, 12)])\n"
         "f = rasterize(win, rng.integers(0, 12, (8, 3)), 24, 20)\n"
-        "cm = clip_triangles(np.array([[0, 0, -2, 1], [1, 0, .5, 1], [0, 1, .5, 1.]]), [[0, 1, 2]])\n"
+        "cm = clip_triangles(np.array([[0, 0, -2, 1], [1, 0, .5, 1], [0, 1, .5, 1.]]),"
+        " [[0, 1, 2]])\n"
         "print(f.tri.tobytes().hex(), f.bary.tobytes().hex(), f.depth.tobytes().hex(),"
         " cm.tris.tolist(), cm.t.tolist())\n")
     env = dict(os.environ)

@@ -388,9 +388,10 @@ def fill_bins(pbox, tris, chunk_start, n_entries, width):
 def _span(lo, hi, e, step, thr):
     """Narrow [lo, hi] to the i with e + i·step > thr, without branches.
 
-    e, step are integers and thr is 0 or -0.5, so (thr - e) / step is either an exact
-    integer or at least 1/|step| away from one, further than its rounding error while
-    coordinates stay in the exact range: floor / ceil of the quotient are exact.
+    e, step are integers and thr is 0 or -0.5, so r = (thr - e) / step is an exact
+    integer or at least 1/(2|step|) >= 2**-35 away from one (|step| <= 2**34 in the exact
+    range), while its rounding error is below 2**-46 wherever r is within the row: the
+    floor / ceil of the computed quotient are exact where they matter.
     """
     r = (thr - e) / step                  # ±inf or NaN when step == 0 (numpy errors)
     lo = _mx(lo, np.floor(r) + 1.0) if step > 0.0 else lo     # i > r
@@ -441,10 +442,9 @@ def raster_tile(v, rec, j0, j1, bx0, bx1, by0, by1, width, depth_test,
     one = np.uint64(1)
     two = np.uint64(2)
     three = np.uint64(3)
-    # glClear, tile by tile
+    # glClear, tile by tile (bary_buf comes zeroed: untouched pages cost nothing)
     tri_buf[by0:by1 + 1, bx0:bx1 + 1] = -1
     depth_buf[by0:by1 + 1, bx0:bx1 + 1] = 1.0
-    bary_buf[by0:by1 + 1, bx0:bx1 + 1, :] = 0.0
     for j in range(j0, j1):
         box = rec[j, 0]
         i0 = rec[j, 1] & 0xFFFFFFFF
@@ -545,8 +545,9 @@ def raster_tiles(v, rec, tile_start, width, height, depth_test, n_jobs,
     """Rasterise every tile's list (fragment → depth test → write), tiles in parallel.
 
     One job owns tiles job, job + n_jobs, ...; a tile's pixels are written by that job
-    only (cleared first: tri -1, depth 1.0, bary 0), so the result equals the serial
-    order.  tri_buf (H,W) int32, bary_buf (H,W,3) float32, depth_buf (H,W) float32.
+    only (cleared first: tri -1, depth 1.0), so the result equals the serial order.
+    tri_buf (H,W) int32 and depth_buf (H,W) float32 may hold anything on entry,
+    bary_buf (H,W,3) float32 must be zero.
     """
     ntx = (width + TILE - 1) // TILE
     n_tiles = tile_start.shape[0] - 1

@@ -3,19 +3,22 @@
 Rules, as GL / llvmpipe draw them:
 
 * **Coverage.** Pixel (x, y) is covered when its centre (x + ½, y + ½) is inside the
-  triangle.  Window x_w, y_w are first snapped to 1/256 pixel (llvmpipe's 8 subpixel bits,
-  round half to even); the edge functions are then integers, evaluated exactly in float64
-  for coordinates within ±131072 px (well beyond any viewport: a guard band of 32 screens
-  at 4096 px).
+  triangle.  Window x_w, y_w are first snapped to 1/256 pixel (llvmpipe's 8 subpixel bits;
+  ``rint(256·x_w)`` in float64, round half to even); the edge functions are then integers,
+  evaluated exactly in float64 for coordinates within ±131072 px (a guard band of 32
+  screens at 4096 px).  Beyond that (clipping only at near and far lets a vertex close to
+  the eye plane go far off screen) the edge functions are rounded and a centre within
+  rounding error of an edge may be assigned to either side.  z_w and 1/w are not snapped.
 * **Fill rule: top-left**, in GL window coordinates (y up).  A centre exactly on an edge is
   covered when, with the triangle taken counter-clockwise, the edge is a *left* edge
   (going down, dy < 0) or a *top* edge (horizontal, interior below it: dy = 0, dx < 0).
   The rule does not depend on the winding (back-facing triangles rasterise the same
   pixels), so an edge shared by two triangles draws each centre on it exactly once.
-* **Depth.** z_w is interpolated linearly in screen space (gl_FragCoord.z), rounded to
-  float32, and tested with GL_LESS against a buffer cleared to 1.0: on equal depth the
-  first triangle drawn stays.  With ``depth_test=False`` every fragment is kept, so the
-  last triangle drawn wins.
+* **Depth.** z_w is interpolated linearly in screen space (gl_FragCoord.z,
+  ``z0 + λ1·(z1 - z0) + λ2·(z2 - z0)`` in float64), rounded to float32 (a 32-bit float
+  depth buffer, where llvmpipe's default is 24-bit fixed point), and tested with GL_LESS
+  against a buffer cleared to 1.0: on equal depth the first triangle drawn stays.  With
+  ``depth_test=False`` every fragment is kept, so the last triangle drawn wins.
 * **Barycentrics** are perspective-correct (GL 2.1 eq. 3.6):
   ``b_k = (λ_k / w_k) / Σ_j (λ_j / w_j)`` with λ the screen-space barycentrics of the
   pixel centre.  Varyings are then ``Σ_k b_k · f_k``.
@@ -91,6 +94,8 @@ def rasterize(win, tris, width: int, height: int, *, depth_test: bool = True) ->
     Returns
     -------
     Fragments
+        ``tri`` (H, W) int32, ``bary`` (H, W, 3) float32, ``depth`` (H, W) float32, row 0
+        at the bottom.
     """
     width = int(width)
     height = int(height)
@@ -109,11 +114,8 @@ def rasterize(win, tris, width: int, height: int, *, depth_test: bool = True) ->
         return Fragments(np.full((height, width), -1, dtype=np.int32),
                          np.zeros((height, width, 3), np.float32),
                          np.full((height, width), 1.0, dtype=np.float32))
-    if tris.shape[0] >= 2**31:
-        raise ValueError("at most 2**31 - 1 triangles per call")
-
-    if win.shape[0] >= 2**31:
-        raise ValueError("at most 2**31 - 1 vertices per call")
+    if tris.shape[0] >= 2**31 or win.shape[0] >= 2**31:
+        raise ValueError("at most 2**31 - 1 triangles and vertices per call")
 
     n_threads = numba.get_num_threads()
     n_chunks = 4 * n_threads
@@ -129,10 +131,11 @@ def rasterize(win, tris, width: int, height: int, *, depth_test: bool = True) ->
     np.cumsum(per_tile, out=tile_start[1:])
     chunk_start = tile_start[:-1] + (np.cumsum(counts, axis=0) - counts)
     rec = _kernels.fill_bins(pbox, tris, chunk_start, int(tile_start[-1]), width)
-    # cleared tile by tile by the kernel (in parallel, where the tile is drawn)
+    # tri and depth are cleared tile by tile by the kernel, on the thread that draws the
+    # tile; bary starts as fresh zero pages, so background costs no writes
     tri_buf = np.empty((height, width), dtype=np.int32)
     depth_buf = np.empty((height, width), dtype=np.float32)
-    bary_buf = np.empty((height, width, 3), dtype=np.float32)
+    bary_buf = np.zeros((height, width, 3), dtype=np.float32)
     n_jobs = min(per_tile.shape[0], 8 * n_threads)
     _kernels.raster_tiles(v, rec, tile_start, width, height, bool(depth_test), n_jobs,
                           tri_buf, bary_buf, depth_buf)
