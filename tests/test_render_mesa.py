@@ -155,3 +155,31 @@ def test_non_unit_normals_without_normalize_and_rescale():
     for settings in (RenderSettings(width=64, height=64), RenderSettings(width=64, height=64, rescale_normal=True),
                      RenderSettings(width=64, height=64, normalize=True)):
         compare_with_mesa(base.replace(render=settings))
+
+
+@pytest.mark.parametrize("mode", ["ambient_and_diffuse", "diffuse", "emission", "specular"])
+def test_color_material_with_vertex_colours_and_without(mode, tmp_path):
+    """Vertex colours from a PLY feed color_material; without them GL's current colour (1,1,1,1)."""
+    n = 16
+    u, v = np.meshgrid(np.linspace(-1, 1, n), np.linspace(-1, 1, n))
+    pos = np.stack([u, v, 0.3 * np.sin(2 * u)], -1).reshape(-1, 3)
+    col = np.stack([(u + 1) / 2, (v + 1) / 2, 0.5 + 0 * u, 1 + 0 * u], -1).reshape(-1, 4)
+    idx = np.arange(n * n).reshape(n, n)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
+    faces = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
+    with open(tmp_path / "c.ply", "w") as f:
+        f.write(f"ply\nformat ascii 1.0\nelement vertex {len(pos)}\nproperty float x\nproperty float y\n"
+                "property float z\nproperty float red\nproperty float green\nproperty float blue\n"
+                f"property float alpha\nelement face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n")
+        for p, q in zip(pos, col):
+            f.write(" ".join(f"{x:.6f}" for x in (*p, *q)) + "\n")
+        for t in faces:
+            f.write(f"3 {t[0]} {t[1]} {t[2]}\n")
+    for mesh in ("c.ply", "sphere"):
+        scene = Scene(render=RenderSettings(width=64, height=64), base_dir=tmp_path,
+                      lights=[Light(position=(0.3, 0.4, 1, 0), specular=(1, 1, 1, 1))],
+                      objects=[SceneObject(mesh=mesh, material=Material(diffuse=(0.6, 0.1, 0.1, 1),
+                                                                        specular=(0.3, 0.3, 0.3, 1),
+                                                                        shininess=20),
+                                           color_material=fflight.ColorMaterial(mode=mode))])
+        compare_with_mesa(scene)

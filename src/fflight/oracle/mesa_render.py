@@ -99,7 +99,13 @@ class FixedFunctionScene:
             r11.glEnableClientState(GL_NORMAL_ARRAY)
             r11.glVertexPointer(3, gltype, 0, pos.ctypes.data_as(ctypes.c_void_p))
             r11.glNormalPointer(gltype, 0, nrm.ctypes.data_as(ctypes.c_void_p))
-            if lighting.color_material is not None and col is not None:
+            if lighting.color_material is not None:
+                if col is None:
+                    # GL's current colour (1, 1, 1, 1) stands in for the material.  Mesa 22.3
+                    # keeps the material colours when only glColor set it, so pass it as an
+                    # array: the same GL state, spelled so that Mesa follows it.
+                    col = np.ones((pos.shape[0], 4), np.float32)
+                    self.arrays[k] = (pos, nrm, col, faces)
                 r11.glEnableClientState(GL_COLOR_ARRAY)
                 r11.glColorPointer(4, GL_FLOAT, 0, col.ctypes.data_as(ctypes.c_void_p))
             else:
