@@ -79,10 +79,7 @@ def run(args) -> None:
     have_mesa = mesa.available()
     if not have_mesa:
         print(f"Mesa unavailable ({mesa.unavailable_reason()}): timing fflight only")
-    if args.backend == "gl":
-        from fflight.glsl import render_gl as draw
-    else:
-        draw = fflight.render
+    draw = fflight.render
     print(f"backend {args.backend}; {args.size}×{args.size}; 8 spot lights, local viewer; "
           f"median of {args.repeat} frames")
     with tempfile.TemporaryDirectory() as tmp:
@@ -126,6 +123,13 @@ def main(argv=None) -> int:
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--memory", action="store_true", help="peak memory of 10M triangles at 4096²")
     args = p.parse_args(argv)
+    if args.backend == "gl":
+        # OSMesa and EGL in one process corrupt each other's memory, so the GL backend's
+        # bench draws Mesa's frames in a child process: bench/render_gl.py.
+        sys.path.insert(0, str(Path(__file__).parent))
+        import render_gl
+        return render_gl.main(["--grids", *map(str, args.grids), "--size", str(args.size),
+                               "--repeat", str(args.repeat)])
     memory(args) if args.memory else run(args)
     return 0
 
