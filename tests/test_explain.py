@@ -11,19 +11,8 @@ import fflight
 from fflight import Light, Lighting, LightModel, Material
 from fflight.cli import main
 from fflight.explain import explain_pixel, explain_vertex
-from fflight.lighting import shade_reference
 from fflight.scene import save_scene
 from fflight.scene.document import RenderSettings
-
-# reference.py's shade_reference reuses the name ``specular`` for its list of specular
-# terms, so specular="phong" is silently Blinn there until that is fixed.
-_r = shade_reference(Lighting(lights=[Light(position=(0, 0, 1, 0))], material=Material(shininess=8)),
-                     np.array([[0.0, 0, -1, 1]]), np.array([[0.6, 0, 0.8]]), terms=True, specular="phong")
-PHONG_WORKS = _r.terms.specular_model == "phong"
-needs_phong = pytest.mark.xfail(not PHONG_WORKS, strict=True, reason=(
-    "lighting/reference.py: shade_reference's parameter `specular` is overwritten by the list "
-    "`ambient, diffuse, specular = [], [], []`, so specular='phong' computes Blinn"))
-
 
 def _scenes():
     demo = fflight.demo_scene().replace(render=RenderSettings(width=80, height=60))
@@ -179,7 +168,6 @@ def test_rich_and_html_renderings():
     assert "<table>" in ex._repr_html_() and "PixelExplanation(pixel (24, 22)" in repr(ex)
 
 
-@needs_phong
 def test_phong_specular_is_marked_not_gl_and_uses_the_reflection_vector():
     lighting = Lighting(lights=[Light(position=(0, 0.6, 0.8, 0), specular=(1, 1, 1, 1))],
                         material=Material(specular=(1, 1, 1, 1), shininess=5),

@@ -5,7 +5,6 @@ import io
 import numpy as np
 import pytest
 from PIL import Image as PILImage
-from test_explain import needs_phong
 
 import fflight
 from fflight.cli import main
@@ -41,7 +40,6 @@ def test_curves_are_the_equation():
         np.testing.assert_allclose(lobe.blinn, np.cos(t) ** lobe.shininess, atol=1e-12)
 
 
-@needs_phong
 def test_phong_lobe_is_twice_the_angle():
     for lobe in plot_data(fflight.demo_scene(), samples=91).lobes:
         t = np.radians(lobe.angle)
@@ -86,7 +84,6 @@ def test_compare_specular_shows_the_two_renders(tmp_path):
     assert PILImage.open(tmp_path / "c.png").width > 3 * 40
 
 
-@needs_phong
 def test_phong_specular_changes_only_the_highlights():
     img = compare_specular(fflight.demo_scene(), width=64, height=48)
     b, p = (np.asarray(r) for r in img.info["renders"])

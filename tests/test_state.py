@@ -124,3 +124,17 @@ def test_any_number_of_lights():
     lighting = Lighting(lights=[Light(diffuse=[0.01, 0.01, 0.01])] * 20)
     r = fflight.shade(lighting, [[0, 0, -1]], [[0, 0, 1]])
     np.testing.assert_allclose(r.primary[0, :3], 0.04 + 20 * 0.8 * 0.01)
+
+
+def test_phong_specular_is_the_reflection_vector_and_blinn_the_half_vector():
+    lighting = Lighting(lights=[Light(position=(0, 0, 1, 0))],
+                        material=Material(specular=(1, 1, 1, 1), diffuse=(0, 0, 0, 1), ambient=(0, 0, 0, 1),
+                                          shininess=8))
+    n = [[0.6, 0.0, 0.8]]
+    blinn = fflight.shade(lighting, [[0, 0, -1]], n, terms=True)
+    phong = fflight.shade(lighting, [[0, 0, -1]], n, terms=True, specular="phong")
+    # ĥ = normalize((0,0,1) + (0,0,1)) = (0,0,1): n⊙ĥ = 0.8.  R = 2(n·VP)n − VP = (0.96, 0, 0.28)
+    assert blinn.terms.n_dot_h[0, 0] == pytest.approx(0.8) and phong.terms.n_dot_h[0, 0] == pytest.approx(0.28)
+    np.testing.assert_allclose(blinn.primary[0, :3], 0.8 ** 8)
+    np.testing.assert_allclose(phong.primary[0, :3], 0.28 ** 8)
+    assert phong.terms.specular_model == "phong" and blinn.terms.specular_model == "blinn"

@@ -92,7 +92,7 @@ def shade_reference(lighting: Lighting, positions: np.ndarray, normals: np.ndarr
         VP_e = np.broadcast_to(np.array([0.0, 0.0, 1.0]), V3.shape)
 
     base = e_cm + a_cm * a_cs                       # e_cm + a_cm*a_cs
-    ambient, diffuse, specular = [], [], []
+    ambient_l, diffuse_l, specular_l = [], [], []
     att_l, spot_l, ndvp_l, ndh_l, f_l, spec_l = [], [], [], [], [], []
     index = []
     for i, light in enumerate(lighting.lights):
@@ -130,16 +130,16 @@ def shade_reference(lighting: Lighting, positions: np.ndarray, normals: np.ndarr
         spec_i = f_i * np.power(n_dot_h, s_rm)      # f_i · (n ⊙ ĥ_i)^s_rm, 0⁰ = 1
 
         w = (att_i * spot_i)[:, None]
-        ambient.append(w * a_cm * a_cli)
-        diffuse.append(w * n_dot_VP[:, None] * d_cm * d_cli)
-        specular.append(w * spec_i[:, None] * s_cm * s_cli)
+        ambient_l.append(w * a_cm * a_cli)
+        diffuse_l.append(w * n_dot_VP[:, None] * d_cm * d_cli)
+        specular_l.append(w * spec_i[:, None] * s_cm * s_cli)
         att_l.append(att_i), spot_l.append(spot_i), ndvp_l.append(n_dot_VP)
         ndh_l.append(n_dot_h), f_l.append(f_i), spec_l.append(spec_i)
 
     def stack(parts, shape):
         return np.stack(parts) if parts else np.zeros((0,) + shape)
 
-    A, D, S = (stack(p, (N, 3)) for p in (ambient, diffuse, specular))
+    A, D, S = (stack(p, (N, 3)) for p in (ambient_l, diffuse_l, specular_l))
     c = base + A.sum(axis=0) + D.sum(axis=0)
     spec_sum = S.sum(axis=0)
     primary = np.empty((N, 4))

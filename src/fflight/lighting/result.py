@@ -70,6 +70,14 @@ class Terms:
                 lines.append(f"    diffuse  = {fmt(self.diffuse[l, 0])}")
                 lines.append(f"    specular = {fmt(self.specular[l, 0])}")
             lines.append(f"  sum (unclamped) = {fmt(self.unclamped[0])}")
+        else:
+            for name in ("e_cm", "a_cm_a_cs", "ambient", "diffuse", "specular", "att", "spot",
+                         "n_dot_VP", "n_dot_h", "f", "spec"):
+                a = getattr(self, name)
+                rng = f"[{a.min():.6g}, {a.max():.6g}]" if a.size else "[]"
+                lines.append(f"  {name:<10} {str(a.shape):<14} {rng}")
+        if self.specular_model == "phong":
+            lines.append("  specular: Phong's (R_i ⊙ VP_e)^s_rm in place of n ⊙ ĥ_i — NOT GL")
         return "\n".join(lines)
 
 
