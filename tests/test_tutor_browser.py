@@ -394,5 +394,13 @@ def test_mesh_files_from_the_page(page, tmp_path):
     page.page.select_option("[data-role=mesh]", "torus")
     page.settle()
     assert page.scene()["objects"][0]["mesh"] == "torus"
+    page.page.click("[data-role=add-object]")
+    page.settle()
+    objects = page.scene()["objects"]
+    assert [o["mesh"] for o in objects] == ["torus", "sphere"]
+    assert_matches(page.pixels(), rgb8(fflight.render(parse_scene(page.export()))), "torus and a sphere")
     page.shot("tutor_torus.png")
+    page.page.locator(".block.object[data-object='1'] [data-role=object-remove]").click()
+    page.settle()
+    assert len(page.scene()["objects"]) == 1
     assert not page.unexpected_errors(422), page.errors

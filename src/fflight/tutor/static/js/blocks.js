@@ -103,7 +103,9 @@ export function objectBlock(pane, k) {
   const box = el("div", "block object");
   box.dataset.object = k;
   const back = obj.back_material != null;
-  box.append(line(comment(`object ${k}`), " mesh ", meshSelect(pane, k), " ", presetSelect(pane, k, "material")));
+  const remove = button("remove", () => model.edit((s) => { s.objects.splice(k, 1); }), `remove object ${k}`, "btn small");
+  remove.dataset.role = "object-remove";
+  box.append(line(comment(`object ${k}`), " mesh ", meshSelect(pane, k), " ", presetSelect(pane, k, "material"), " ", remove));
   box.append(line(fn("glPushMatrix"), "();"));
   obj.transform.forEach((op, j) => {
     const [kind, args] = Object.entries(op)[0];

@@ -130,6 +130,13 @@ export class CallsPane {
     frag.append(el("div", "section", "// the objects"));
     s.objects.forEach((_, k) => frag.append(objectBlock(this, k)));
     if (!s.objects.length) frag.append(line(comment("no objects")));
+    const addObject = button("+ an object", () => model.edit((sc) => sc.objects.push({
+      mesh: "sphere", mesh_options: {}, transform: [{ translate: [0, 0, 0] }],
+      material: { ambient: [0.2, 0.2, 0.2, 1], diffuse: [0.8, 0.8, 0.8, 1], specular: [0, 0, 0, 1],
+        emission: [0, 0, 0, 1], shininess: 0 },
+    })), "a sphere with GL's initial material");
+    addObject.dataset.role = "add-object";
+    frag.append(line(addObject));
     this.root.replaceChildren(frag);
   }
 }
