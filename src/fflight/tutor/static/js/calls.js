@@ -81,7 +81,7 @@ export class CallsPane {
       edit((sc) => { sc.render.shading = cycle(["smooth", "flat", "phong"], r.shading); }), "GL_SMOOTH → GL_FLAT → per fragment (Phong)");
     shade.dataset.role = "shade-model";
     frag.append(line(fn("glShadeModel"), "(", shade, ");",
-      r.shading === "phong" ? comment("+ per-fragment (Phong) lighting: not fixed-function GL") : ""));
+      r.shading === "phong" ? ["  ", comment("+ per-fragment (Phong) lighting: not fixed-function GL")] : ""));
     const onOff = (key, name) => line(token(r[key] ? "glEnable" : "glDisable", edit((sc) => { sc.render[key] = !r[key]; })),
       "(", en(name), ");");
     frag.append(onOff("depth_test", "GL_DEPTH_TEST"));
