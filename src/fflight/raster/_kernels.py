@@ -522,6 +522,8 @@ def raster_tile(v, rec, j0, j1, bx0, bx1, by0, by1, width, depth_test,
             lo, hi = _span(0.0, float(last), e0, s0, t0)
             lo, hi = _span(lo, hi, e1, s1, t1)
             lo, hi = _span(lo, hi, e2, s2, t2)
+            if lo > hi:           # (never convert a negative hi to uint64)
+                continue
             base = np.uint64(py * width + px0)
             for k in range(np.uint64(lo), np.uint64(hi) + one):
                 fk = float(k)
