@@ -479,26 +479,34 @@ def test_pipeline_clip_then_rasterize():
 
 
 def test_pure_python_kernels_match():
-    """NUMBA_DISABLE_JIT=1 runs the same kernel bodies as plain Python."""
+    """NUMBA_DISABLE_JIT=1 runs the same kernel bodies as plain Python: same numbers, and
+    the plain-Python kernels pass the reference tests too (they raise on an index out of
+    bounds where compiled code would not)."""
     code = (
+        "import sys\n"
         "import numpy as np\n"
         "from fflight.raster import rasterize, clip_triangles\n"
         "rng = np.random.default_rng(3)\n"
-        "win = np.column_stack([rng.uniform(-2, 26, (12, 2)), rng.uniform(0, 1, 12),"
+        "win = np.column_stack([rng.uniform(-10, 58, (12, 2)), rng.uniform(0, 1, 12),"
         " rng.uniform(0.5, 2, 12)])\n"
-        "f = rasterize(win, rng.integers(0, 12, (8, 3)), 24, 20)\n"
+        "f = rasterize(win, rng.integers(0, 12, (8, 3)), 48, 40)\n"
         "cm = clip_triangles(np.array([[0, 0, -2, 1], [1, 0, .5, 1], [0, 1, .5, 1.]]),"
         " [[0, 1, 2]])\n"
         "print(f.tri.tobytes().hex(), f.bary.tobytes().hex(), f.depth.tobytes().hex(),"
-        " cm.tris.tolist(), cm.t.tolist())\n")
+        " cm.tris.tolist(), cm.t.tolist())\n"
+        "sys.path.insert(0, sys.argv[1])\n"
+        "import test_raster as t\n"
+        "t.test_kernel_equals_reference(0)\n"
+        "t.test_clip_matches_sutherland_hodgman()\n")
     env = dict(os.environ)
-    src = os.path.join(os.path.dirname(__file__), os.pardir, "src")
+    here = os.path.dirname(os.path.abspath(__file__))
+    src = os.path.join(here, os.pardir, "src")
     env["PYTHONPATH"] = os.pathsep.join([src, env.get("PYTHONPATH", "")])
     outs = []
     for disable in ("0", "1"):
         env["NUMBA_DISABLE_JIT"] = disable
-        res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                             text=True, timeout=120)
+        res = subprocess.run([sys.executable, "-W", "ignore", "-c", code, here], env=env,
+                             capture_output=True, text=True, timeout=300)
         assert res.returncode == 0, res.stderr
         outs.append(res.stdout)
     assert outs[0] == outs[1]
