@@ -46,7 +46,8 @@ def write_binary_ply(path: Path, mesh) -> None:
         f.write(faces.tobytes())
 
 
-def bench_scene(ply: Path, size: int) -> Scene:
+def bench_scene(size: int, mesh: str = "sphere", base_dir: Path | str = ".", shading: str = "smooth") -> Scene:
+    """8 attenuated spot lights around a unit sphere, local viewer (bench/render_gl.py uses it too)."""
     lights = []
     for i in range(8):
         a = 2 * np.pi * i / 8
@@ -55,12 +56,12 @@ def bench_scene(ply: Path, size: int) -> Scene:
                             spot_exponent=8.0, diffuse=(0.3 + 0.1 * (i % 3), 0.25, 0.4 - 0.04 * i, 1),
                             specular=(0.5, 0.5, 0.5, 1), constant_attenuation=0.8,
                             linear_attenuation=0.1, quadratic_attenuation=0.02))
-    return Scene(render=RenderSettings(width=size, height=size, shading="smooth"),
+    return Scene(render=RenderSettings(width=size, height=size, shading=shading),
                  camera=Camera(eye=(0, 0, 3.2), fovy=45, near=0.5, far=20),
                  light_model=LightModel(local_viewer=True), lights=lights,
-                 objects=[SceneObject(mesh=ply.name, material=Material(specular=(0.8, 0.8, 0.8, 1),
-                                                                       shininess=40))],
-                 base_dir=ply.parent)
+                 objects=[SceneObject(mesh=mesh, material=Material(specular=(0.8, 0.8, 0.8, 1),
+                                                                   shininess=40))],
+                 base_dir=Path(base_dir))
 
 
 def median_ms(fn, repeat: int) -> float:
@@ -87,7 +88,7 @@ def run(args) -> None:
             ply = Path(tmp) / f"sphere{n}.ply"
             write_binary_ply(ply, builtin_mesh("sphere", stacks=n, slices=n))
             mesh = load_mesh(ply)
-            scene = bench_scene(ply, args.size)
+            scene = bench_scene(args.size, ply.name, ply.parent)
             tris = mesh.faces.shape[0]
             ours = median_ms(lambda: draw(scene, meshes=[mesh]), args.repeat)
             phong = median_ms(lambda: draw(scene, meshes=[mesh], shading="phong"), args.repeat)
@@ -104,12 +105,11 @@ def run(args) -> None:
 def memory(args) -> None:
     n = 2237                                     # 2·n·(n−1) ≈ 10M triangles
     mesh = builtin_mesh("sphere", stacks=n, slices=n)
-    with tempfile.TemporaryDirectory() as tmp:
-        scene = bench_scene(Path(tmp) / "unused.ply", 4096)
-        before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-        t = time.perf_counter()
-        img = fflight.render(scene, meshes=[mesh])
-        took = time.perf_counter() - t
+    scene = bench_scene(4096)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    t = time.perf_counter()
+    img = fflight.render(scene, meshes=[mesh])
+    took = time.perf_counter() - t
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"{mesh.faces.shape[0]:,} triangles at 4096²: {took:.1f} s, peak RSS {peak:.0f} MiB "
           f"(after building the mesh: {before:.0f} MiB); image {img.shape}")

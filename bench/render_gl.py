@@ -32,28 +32,10 @@ import subprocess
 import sys
 import time
 
-import numpy as np
 
-from fflight import Light, LightModel, Material, Scene, SceneObject
 from fflight.scene.builtin import builtin_mesh
-from fflight.scene.document import Camera, RenderSettings
-
-
-def bench_scene(size: int, shading: str = "smooth") -> Scene:
-    """8 attenuated spot lights around a unit sphere, local viewer."""
-    lights = []
-    for i in range(8):
-        a = 2 * np.pi * i / 8
-        pos = np.array([3.0 * np.cos(a), 1.5 * np.sin(3 * a), 3.0 * np.sin(a) + 1.5])
-        lights.append(Light(position=(*pos, 1.0), spot_direction=tuple(-pos), spot_cutoff=35.0,
-                            spot_exponent=8.0, diffuse=(0.3 + 0.1 * (i % 3), 0.25, 0.4 - 0.04 * i, 1),
-                            specular=(0.5, 0.5, 0.5, 1), constant_attenuation=0.8,
-                            linear_attenuation=0.1, quadratic_attenuation=0.02))
-    return Scene(render=RenderSettings(width=size, height=size, shading=shading),
-                 camera=Camera(eye=(0, 0, 3.2), fovy=45, near=0.5, far=20),
-                 light_model=LightModel(local_viewer=True), lights=lights,
-                 objects=[SceneObject(mesh="sphere", material=Material(specular=(0.8, 0.8, 0.8, 1),
-                                                                       shininess=40))])
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from render import bench_scene  # noqa: E402  (bench/render.py: the same scene)
 
 
 def sphere(n: int):

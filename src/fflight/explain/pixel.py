@@ -21,6 +21,7 @@ import numpy as np
 
 from ..output import quantize
 from .vertex import VertexExplanation, explain_vertex
+from .sections import Report
 
 __all__ = ["PixelExplanation", "explain_pixel"]
 
@@ -30,7 +31,7 @@ def _v(a) -> list[float]:
 
 
 @dataclass(frozen=True, eq=False)
-class PixelExplanation:
+class PixelExplanation(Report):
     """One pixel, explained.  ``to_dict()`` gives the content under stable keys; ``str()``
     is plain text; rich (a terminal, Jupyter) shows tables.  ``background`` is True where
     no triangle covers the pixel's centre."""
@@ -59,20 +60,6 @@ class PixelExplanation:
     def sections(self):
         from .report import pixel_sections
         return pixel_sections(self.data)
-
-    def to_text(self) -> str:
-        from .report import to_text
-        return to_text(self.sections())
-
-    __str__ = to_text
-
-    def __rich_console__(self, console, options):
-        from .report import rich_renderables
-        yield from rich_renderables(self.sections())
-
-    def _repr_html_(self) -> str:
-        from .report import to_html
-        return to_html(self.sections())
 
     def __repr__(self) -> str:
         d = self.data

@@ -20,6 +20,7 @@ from ..lighting import shade
 from ..lighting.degenerate import DEN_MIN, cos_cutoff, normalize
 from ..lighting.materials import vertex_materials
 from ..state import Lighting
+from .sections import Report
 
 __all__ = ["VertexExplanation", "explain_vertex"]
 
@@ -29,7 +30,7 @@ def _v(a) -> list[float]:
 
 
 @dataclass(frozen=True, eq=False)
-class VertexExplanation:
+class VertexExplanation(Report):
     """The equation at one vertex.  ``to_dict()`` gives every value under stable keys;
     ``str()`` is plain text, and rich (a terminal, Jupyter) shows tables."""
 
@@ -60,20 +61,6 @@ class VertexExplanation:
     def sections(self):
         from .report import vertex_sections
         return vertex_sections(self.data)
-
-    def to_text(self) -> str:
-        from .report import to_text
-        return to_text(self.sections())
-
-    __str__ = to_text
-
-    def __rich_console__(self, console, options):
-        from .report import rich_renderables
-        yield from rich_renderables(self.sections())
-
-    def _repr_html_(self) -> str:
-        from .report import to_html
-        return to_html(self.sections())
 
     def __repr__(self) -> str:
         d = self.data

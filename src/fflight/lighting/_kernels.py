@@ -44,7 +44,7 @@ from numba.extending import intrinsic, overload
 from .degenerate import DEN_MIN
 from .prepare import (F_CM_A, F_CM_D, F_CM_E, F_CM_S, F_LOCAL_VIEWER, F_SEPARATE, L_AMB, L_COS,
                       L_DIF, L_K0, L_K1, L_K2, L_POS, L_PX, L_PY, L_PZ, L_SEXP, L_SPC, L_SX, L_SY,
-                      L_SZ, M_A, M_ACS, M_ALPHA, M_BASE, M_D, M_E, M_NSIGN, M_S, M_SRM)
+                      L_SZ, M_A, M_ACS, M_ALPHA, M_BASE, M_E, M_NSIGN, M_SRM)
 
 __all__ = ["shade_blocks", "powz", "BLOCK", "FASTMATH"]
 

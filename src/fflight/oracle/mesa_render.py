@@ -53,7 +53,7 @@ class FixedFunctionScene:
     def draw(self, shading: Optional[str] = None) -> None:
         """Clear and draw every object; returns after glFinish."""
         gl = mesa.load()
-        r, GL = gl.raw10, gl.GL
+        r = gl.raw10
         s = self.scene
         shading = shading or s.render.shading
         if shading == "phong":

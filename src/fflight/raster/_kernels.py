@@ -41,33 +41,50 @@ def classify_triangles(clip, tris, n_chunks):
     Returns (cls (T,) uint8, counts (n_chunks, 4) int64 of each class per chunk).
     """
     n = clip.shape[0]
+    flat = clip.reshape(-1)        # 1-D indexing and sums of bools: this loop vectorises
     code = np.empty(n, np.uint8)
     for i in prange(n):
-        x, y, z, w = clip[i, 0], clip[i, 1], clip[i, 2], clip[i, 3]
+        x = flat[4 * i]
+        y = flat[4 * i + 1]
+        z = flat[4 * i + 2]
+        w = flat[4 * i + 3]
         # out code, bit set = outside: 1 near (z + w < 0), 2 far (w - z < 0),
         # 4/8 right/left (w -+ x < 0), 16/32 top/bottom (w -+ y < 0); NaN is inside
-        code[i] = ((z + w < 0.0) * 1 | (w - z < 0.0) * 2 | (w - x < 0.0) * 4
-                   | (w + x < 0.0) * 8 | (w - y < 0.0) * 16 | (w + y < 0.0) * 32)
+        code[i] = np.uint8((z + w < 0.0) + 2 * (w - z < 0.0) + 4 * (w - x < 0.0)
+                           + 8 * (w + x < 0.0) + 16 * (w - y < 0.0) + 32 * (w + y < 0.0))
     t_count = tris.shape[0]
     cls = np.empty(t_count, np.uint8)
     counts = np.zeros((n_chunks, 4), np.int64)
     step = (t_count + n_chunks - 1) // n_chunks
-    un = np.uint64(n)
-    zero = np.uint64(0)
     for c in prange(n_chunks):
-        for t in range(c * step, min(t_count, (c + 1) * step)):
-            i0 = np.uint64(tris[t, 0])      # a negative index wraps to a huge one
-            i1 = np.uint64(tris[t, 1])
-            i2 = np.uint64(tris[t, 2])
-            valid = (i0 < un) & (i1 < un) & (i2 < un)
-            c0 = code[i0 if valid else zero]
-            c1 = code[i1 if valid else zero]
-            c2 = code[i2 if valid else zero]
-            k = 1 if ((c0 | c1 | c2) & 3) != 0 else 0
-            k = 2 if (c0 & c1 & c2) != 0 else k
-            k = k if valid else 3
-            cls[t] = k
-            counts[c, k] += 1
+        n_cross = 0
+        n_rej = 0
+        n_bad = 0
+        t_lo = c * step
+        t_hi = min(t_count, (c + 1) * step)
+        for t in range(t_lo, t_hi):
+            i0 = tris[t, 0]
+            i1 = tris[t, 1]
+            i2 = tris[t, 2]
+            if i0 < 0 or i1 < 0 or i2 < 0 or i0 >= n or i1 >= n or i2 >= n:
+                cls[t] = 3
+                n_bad += 1
+                continue
+            c0 = code[i0]
+            c1 = code[i1]
+            c2 = code[i2]
+            if (c0 & c1 & c2) != 0:
+                cls[t] = 2
+                n_rej += 1
+            elif ((c0 | c1 | c2) & 3) != 0:
+                cls[t] = 1
+                n_cross += 1
+            else:
+                cls[t] = 0
+        counts[c, 0] = max(t_hi - t_lo, 0) - n_cross - n_rej - n_bad
+        counts[c, 1] = n_cross
+        counts[c, 2] = n_rej
+        counts[c, 3] = n_bad
     return cls, counts
 
 
@@ -234,16 +251,18 @@ def setup_vertices(win):
     """
     m = win.shape[0]
     v = np.empty((m, 4), np.float64)
+    src = win.reshape(-1)
+    dst = v.reshape(-1)          # 1-D indexing: this loop vectorises
     for i in prange(m):
-        x = np.rint(win[i, 0] * SUBPIXEL)
-        y = np.rint(win[i, 1] * SUBPIXEL)
-        z = win[i, 2]
-        q = win[i, 3]
-        ok = np.isfinite(x) and np.isfinite(y) and np.isfinite(z) and np.isfinite(q)
-        v[i, 0] = x if ok else np.nan
-        v[i, 1] = y
-        v[i, 2] = z
-        v[i, 3] = q
+        x = np.rint(src[4 * i] * SUBPIXEL)
+        y = np.rint(src[4 * i + 1] * SUBPIXEL)
+        z = src[4 * i + 2]
+        q = src[4 * i + 3]
+        ok = np.isfinite(x) & np.isfinite(y) & np.isfinite(z) & np.isfinite(q)
+        dst[4 * i] = x if ok else np.nan
+        dst[4 * i + 1] = y
+        dst[4 * i + 2] = z
+        dst[4 * i + 3] = q
     return v
 
 
