@@ -300,33 +300,40 @@ def _covers(x0, y0, x1, y1, x2, y2, sgn, cx, cy):
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def bin_triangles(v, tris, width, height, n_chunks):
-    """Setup + binning pass: cull triangles, count them per screen tile.
+    """Setup + binning pass: cull triangles, count the rest per screen tile.
 
-    Returns (pbox (T,) int64 = px0 | px1<<16 | py0<<32 | py1<<48, the viewport pixels
-    whose centres lie in the triangle's bbox, or -1 = no fragments, -2 = vertex index out
-    of range; counts (n_chunks, n_tiles) int64; n_bad (n_chunks,) int64).
-    A triangle whose bbox holds one or two pixel centres is tested here: kept only if it
-    covers one, and its box shrunk to the covered centre when it covers just one (so a
-    one-pixel box in the tile pass is known to be covered).
+    Chunk c covers triangles [c·step, (c+1)·step) and writes the triangles it keeps, in
+    order, to the same range of kept_t (T,) int32 with their pixel boxes in kept_box (T,)
+    int64 = px0 | px1<<16 | py0<<32 | py1<<48 (the viewport pixels whose centres lie in
+    the triangle's bbox).  Returns (kept_t, kept_box, n_kept (C,), counts (C, n_tiles)
+    int64, first_bad (C,) int64: first triangle with a vertex index outside [0, M), or -1).
+
+    Dropped: zero or non-finite area, no pixel centre in the bbox, and, when the bbox
+    holds one or two centres, not covering either (tested here with the exact edge
+    functions; the box shrinks to the covered centre when only one is, so a one-pixel
+    box in the tile pass is known to be covered).
     """
     m = v.shape[0]
     t_count = tris.shape[0]
     ntx = (width + TILE - 1) // TILE
     nty = (height + TILE - 1) // TILE
-    pbox = np.empty(t_count, np.int64)
+    kept_t = np.empty(t_count, np.int32)
+    kept_box = np.empty(t_count, np.int64)
+    n_kept = np.zeros(n_chunks, np.int64)
     counts = np.zeros((n_chunks, ntx * nty), np.int64)
-    n_bad = np.zeros(n_chunks, np.int64)
+    first_bad = np.full(n_chunks, -1, np.int64)
     step = (t_count + n_chunks - 1) // n_chunks
     xhi = width - 1.0
     yhi = height - 1.0
     for c in prange(n_chunks):
+        k = c * step
         for t in range(c * step, min(t_count, (c + 1) * step)):
             i0 = tris[t, 0]
             i1 = tris[t, 1]
             i2 = tris[t, 2]
             if (i0 < 0) | (i1 < 0) | (i2 < 0) | (i0 >= m) | (i1 >= m) | (i2 >= m):
-                pbox[t] = -2
-                n_bad[c] += 1
+                if first_bad[c] < 0:
+                    first_bad[c] = t
                 continue
             x0, y0, x1, y1 = v[i0, 0], v[i0, 1], v[i1, 0], v[i1, 1]
             x2, y2 = v[i2, 0], v[i2, 1]
@@ -338,37 +345,37 @@ def bin_triangles(v, tris, width, height, n_chunks):
             fy0 = _mx(np.ceil((_mn(_mn(y0, y1), y2) - HALF) * (1.0 / SUBPIXEL)), 0.0)
             fy1 = _mn(np.floor((_mx(_mx(y0, y1), y2) - HALF) * (1.0 / SUBPIXEL)), yhi)
             # zero, NaN (non-finite vertex) and inf areas all fail
-            keep = (abs(area2) > 0.0) & (abs(area2) < np.inf) & (fx0 <= fx1) & (fy0 <= fy1)
-            # one or two candidate centres: (fx0, fy0) and (fx1, fy1)
-            small = (fx1 - fx0) + (fy1 - fy0) <= 1.0
-            cov_a = _covers(x0, y0, x1, y1, x2, y2, sgn,
-                            fx0 * SUBPIXEL + HALF, fy0 * SUBPIXEL + HALF)
-            cov_b = _covers(x0, y0, x1, y1, x2, y2, sgn,
-                            fx1 * SUBPIXEL + HALF, fy1 * SUBPIXEL + HALF)
-            keep = keep & ((not small) | cov_a | cov_b)
-            if not keep:
-                pbox[t] = -1
+            if not ((abs(area2) > 0.0) & (abs(area2) < np.inf) & (fx0 <= fx1) & (fy0 <= fy1)):
                 continue
-            if small and not cov_a:
-                fx0 = fx1
-                fy0 = fy1
-            elif small and not cov_b:
-                fx1 = fx0
-                fy1 = fy0
+            if (fx1 - fx0) + (fy1 - fy0) <= 1.0:
+                # one or two candidate centres: (fx0, fy0) and (fx1, fy1)
+                cov_a = _covers(x0, y0, x1, y1, x2, y2, sgn,
+                                fx0 * SUBPIXEL + HALF, fy0 * SUBPIXEL + HALF)
+                cov_b = _covers(x0, y0, x1, y1, x2, y2, sgn,
+                                fx1 * SUBPIXEL + HALF, fy1 * SUBPIXEL + HALF)
+                if not (cov_a | cov_b):
+                    continue
+                fx0 = fx0 if cov_a else fx1
+                fy0 = fy0 if cov_a else fy1
+                fx1 = fx1 if cov_b else fx0
+                fy1 = fy1 if cov_b else fy0
             px0 = int(fx0)
             px1 = int(fx1)
             py0 = int(fy0)
             py1 = int(fy1)
-            pbox[t] = px0 | (px1 << 16) | (py0 << 32) | (py1 << 48)
+            kept_t[k] = t
+            kept_box[k] = px0 | (px1 << 16) | (py0 << 32) | (py1 << 48)
+            k += 1
             for ty in range(py0 // TILE, py1 // TILE + 1):
                 for tx in range(px0 // TILE, px1 // TILE + 1):
                     counts[c, ty * ntx + tx] += 1
-    return pbox, counts, n_bad
+        n_kept[c] = k - c * step
+    return kept_t, kept_box, n_kept, counts, first_bad
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def fill_bins(pbox, tris, chunk_start, n_entries, width):
-    """Scatter the binned triangles into per-tile lists (CSR).
+def fill_bins(kept_t, kept_box, n_kept, tris, chunk_start, n_entries, width):
+    """Scatter the kept triangles into per-tile lists (CSR).
 
     chunk_start (C, n_tiles) is where chunk c writes its first triangle of each tile, so
     every list is in triangle order whatever the number of threads.  Each entry is one
@@ -377,15 +384,13 @@ def fill_bins(pbox, tris, chunk_start, n_entries, width):
     """
     ntx = (width + TILE - 1) // TILE
     n_chunks = chunk_start.shape[0]
-    t_count = pbox.shape[0]
-    step = (t_count + n_chunks - 1) // n_chunks
+    step = (kept_t.shape[0] + n_chunks - 1) // n_chunks
     rec = np.empty((n_entries, 3), np.int64)
     for c in prange(n_chunks):
         pos = chunk_start[c].copy()
-        for t in range(c * step, min(t_count, (c + 1) * step)):
-            box = pbox[t]
-            if box < 0:
-                continue
+        for k in range(c * step, c * step + n_kept[c]):
+            t = np.int64(kept_t[k])
+            box = kept_box[k]
             px0 = box & 0xFFFF
             px1 = (box >> 16) & 0xFFFF
             py0 = (box >> 32) & 0xFFFF

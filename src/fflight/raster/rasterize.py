@@ -30,7 +30,7 @@ up, cull and bin triangles into 32×32-pixel tiles with per-chunk counts and pre
 (CSR lists in triangle order, each entry a record of the triangle's vertices and bbox);
 rasterise each tile's list in order on one thread (parallel over tiles), writing tri,
 depth and barycentrics of every fragment that passes the depth test.  Memory is
-O(T + M + W·H) (about 8 bytes per triangle plus 24 per binned triangle-tile pair);
+O(T + M + W·H) (12 bytes per triangle, 32 per vertex, 24 per triangle-tile pair);
 nothing of size pixels × triangles is made.
 """
 
@@ -120,9 +120,10 @@ def rasterize(win, tris, width: int, height: int, *, depth_test: bool = True) ->
     n_threads = numba.get_num_threads()
     n_chunks = 4 * n_threads
     v = _kernels.setup_vertices(win)
-    pbox, counts, n_bad = _kernels.bin_triangles(v, tris, width, height, n_chunks)
-    if n_bad.any():
-        bad = int(np.flatnonzero(pbox == -2)[0])
+    kept_t, kept_box, n_kept, counts, first_bad = _kernels.bin_triangles(
+        v, tris, width, height, n_chunks)
+    if (first_bad >= 0).any():
+        bad = int(first_bad[first_bad >= 0][0])
         raise ValueError(f"tris[{bad}] = {tris[bad].tolist()}: vertex indices must be in "
                          f"[0, {win.shape[0]})")
     # CSR: tile_start[tile] .. tile_start[tile+1]; chunk c of each tile after chunks < c
@@ -130,7 +131,8 @@ def rasterize(win, tris, width: int, height: int, *, depth_test: bool = True) ->
     tile_start = np.zeros(per_tile.shape[0] + 1, dtype=np.int64)
     np.cumsum(per_tile, out=tile_start[1:])
     chunk_start = tile_start[:-1] + (np.cumsum(counts, axis=0) - counts)
-    rec = _kernels.fill_bins(pbox, tris, chunk_start, int(tile_start[-1]), width)
+    rec = _kernels.fill_bins(kept_t, kept_box, n_kept, tris, chunk_start,
+                             int(tile_start[-1]), width)
     # tri and depth are cleared tile by tile by the kernel, on the thread that draws the
     # tile; bary starts as fresh zero pages, so background costs no writes
     tri_buf = np.empty((height, width), dtype=np.int32)
