@@ -430,14 +430,14 @@ def test_no_nan_anywhere_and_scissor():
 @pytest.mark.parametrize("seed", range(6))
 def test_kernel_equals_reference(seed):
     rng = np.random.default_rng(seed)
-    width, height = 80, 70                     # 3 x 3 tiles of 32 px, partial at the edge
+    width, height = 150, 90                    # 3 x 2 tiles of 64 px, partial at the edges
     n = 60
-    xy = rng.uniform(-10, 90, (n, 2))
+    xy = rng.uniform([-10, -10], [width + 10, height + 10], (n, 2))
     if seed % 2:
         xy = np.round(xy * 2) / 2              # many vertices on pixel centres / corners
     if seed >= 4:
         xy = xy[:, :1] + rng.uniform(-3, 3, (n, 2))   # thin and sub-pixel triangles
-        xy[:, 1] += rng.uniform(0, 70, n)
+        xy[:, 1] += rng.uniform(0, height, n)
     win = np.column_stack([xy, rng.uniform(0, 1, n), rng.uniform(0.2, 3, n)])
     win[: n // 4, 2] = 0.5                     # coplanar, equal-depth triangles
     tris = rng.integers(0, n, (40, 3))
@@ -446,7 +446,8 @@ def test_kernel_equals_reference(seed):
         frags = rasterize(win, tris, width, height, depth_test=depth_test)
         assert_frags_equal(frags, ref_rasterize(win, tris, width, height, depth_test))
     # a shared-edge mesh: a grid with random offsets, every pixel drawn exactly once
-    g = np.stack(np.meshgrid(np.linspace(-5, 85, 7), np.linspace(-5, 75, 6)), -1).reshape(-1, 2)
+    g = np.stack(np.meshgrid(np.linspace(-5, width + 5, 7), np.linspace(-5, height + 5, 6)),
+                 -1).reshape(-1, 2)
     g += rng.uniform(-4, 4, g.shape)
     win = window(g)
     idx = np.arange(42).reshape(6, 7)

@@ -27,7 +27,7 @@ from numba import njit, prange
 
 SUBPIXEL = 256.0          # 1 / snapping step in pixels (llvmpipe FIXED_ONE)
 HALF = 128.0              # pixel centre offset in subpixel units
-TILE = 32                 # screen tile edge in pixels (one thread owns one tile)
+TILE = 64                 # screen tile edge in pixels (one thread owns one tile)
 
 
 # --------------------------------------------------------------------------- clipping

@@ -26,7 +26,7 @@ Rules, as GL / llvmpipe draw them:
   fragments.  Triangles are drawn in order.
 
 Implementation (kernels in ``_kernels.py``): snap vertices (parallel over vertices); set
-up, cull and bin triangles into 32×32-pixel tiles with per-chunk counts and prefix sums
+up, cull and bin triangles into 64×64-pixel tiles with per-chunk counts and prefix sums
 (CSR lists in triangle order, each entry a record of the triangle's vertices and bbox);
 rasterise each tile's list in order on one thread (parallel over tiles), writing tri,
 depth and barycentrics of every fragment that passes the depth test.  Memory is
