@@ -266,17 +266,17 @@ def setup_vertices(win):
     return v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _mn(a, b):
     return a if a < b else b
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _mx(a, b):
     return a if a > b else b
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _edge(xa, ya, xb, yb, sgn):
     """s·E for edge a→b as E(p) = A·(px - xa) + B·(py - ya); returns (A, B, threshold)."""
     a = (ya - yb) * sgn
@@ -287,7 +287,7 @@ def _edge(xa, ya, xb, yb, sgn):
     return a, b, thr
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _covers(x0, y0, x1, y1, x2, y2, sgn, cx, cy):
     """Top-left coverage of the centre (cx, cy) (subpixel units) by the triangle."""
     a0, b0, t0 = _edge(x1, y1, x2, y2, sgn)
@@ -408,7 +408,7 @@ def fill_bins(kept_t, kept_box, n_kept, tris, chunk_start, n_entries, width):
     return rec
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _span(lo, hi, e, step, thr):
     """Narrow [lo, hi] to the i with e + i·step > thr, without branches.
 
@@ -423,7 +423,7 @@ def _span(lo, hi, e, step, thr):
     return lo, (-1.0 if (step == 0.0) & (not e > thr) else hi)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _fragment(e0, e1, e2, inv_area2, z0, dz1, dz2, q0, q1, q2):
     """(gl_FragCoord.z as float32, bary_0, bary_1, bary_2) from the edge values e_k."""
     z = np.float32(z0 + (e1 * dz1 + e2 * dz2) * inv_area2)
