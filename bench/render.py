@@ -64,8 +64,11 @@ def bench_scene(size: int, mesh: str = "sphere", base_dir: Path | str = ".", sha
                  base_dir=Path(base_dir))
 
 
-def median_ms(fn, repeat: int) -> float:
-    fn()                                        # warm-up (JIT caches, first allocation)
+def median_ms(fn, repeat: int, warmup: int = 1) -> float:
+    """Median wall time of ``repeat`` calls, in ms, after ``warmup`` calls (JIT caches, shader
+    variants that llvmpipe compiles over the first draws, first allocations)."""
+    for _ in range(warmup):
+        fn()
     times = []
     for _ in range(repeat):
         t = time.perf_counter()

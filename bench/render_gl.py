@@ -35,22 +35,11 @@ import time
 
 from fflight.scene.builtin import builtin_mesh
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from render import bench_scene  # noqa: E402  (bench/render.py: the same scene)
+from render import bench_scene, median_ms  # noqa: E402  (bench/render.py: the same scene and timing)
 
 
 def sphere(n: int):
     return builtin_mesh("sphere", stacks=n, slices=n)
-
-
-def median_ms(fn, repeat: int, warmup: int = 2) -> float:
-    for _ in range(warmup):                     # shader compilation (llvmpipe compiles variants
-        fn()                                    # lazily, over the first draws), first allocation
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return 1000 * statistics.median(times)
 
 
 def mesa_child(n: int, size: int) -> None:
