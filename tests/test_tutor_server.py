@@ -305,6 +305,8 @@ def test_export_import_round_trip_and_c_snippet(live, tmp_path):
     assert c.index("glLightfv(GL_LIGHT1, GL_POSITION") < c.index("gluLookAt(") < c.index("glLightfv(GL_LIGHT0, GL_POSITION")
     cc = shutil.which("cc") or shutil.which("gcc")
     if cc is None or not Path("/usr/include/GL/glu.h").exists():
+        if os.environ.get("FFLIGHT_REQUIRE_MESA", "") == "1":    # CI installs libglu1-mesa-dev
+            pytest.fail("FFLIGHT_REQUIRE_MESA=1 but there is no C compiler with GL/glu.h", pytrace=False)
         pytest.skip("no C compiler with GL/glu.h to compile the snippet")
     src = tmp_path / "scene_gl.c"
     src.write_text(c)
