@@ -33,3 +33,9 @@ def pytest_runtest_call(item):
     reason = _mesa_missing(item)
     if reason is not None:
         pytest.fail(f"FFLIGHT_REQUIRE_MESA=1 but Mesa is unavailable: {reason}", pytrace=False)
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Run the tests that draw with OSMesa last: an EGL context made after OSMesa has drawn
+    in the same process corrupts Mesa's memory (Mesa 22.3), whatever order the files are named in."""
+    items.sort(key=lambda item: item.get_closest_marker("osmesa_draw") is not None)

@@ -13,7 +13,7 @@ from fflight import Light, LightModel, Material, Scene, SceneObject
 from fflight.output import quantize
 from fflight.scene.document import Camera, RenderSettings
 
-pytestmark = pytest.mark.mesa
+pytestmark = [pytest.mark.mesa, pytest.mark.osmesa_draw]   # osmesa_draw: run after the EGL tests
 
 
 def edge_pixels(frame) -> np.ndarray:

@@ -10,8 +10,16 @@ from . import __version__
 __all__ = ["main"]
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with bad arguments exiting 1 like every other bad input."""
+
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        self.exit(1, f"{self.prog}: error: {message}\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="fflight", description=(
+    p = _Parser(prog="fflight", description=(
         "OpenGL's fixed-function lighting equation, exact to GL 2.1 and Mesa."))
     p.add_argument("--version", action="version", version=f"fflight {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
@@ -157,6 +165,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.run(args)
     except (FflightError, ValueError, OSError) as e:
+        if isinstance(e, OSError) and e.strerror:
+            e = f"{e.filename}: {e.strerror}" if e.filename else e.strerror
         print(f"fflight: error: {e}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:

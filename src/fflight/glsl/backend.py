@@ -171,8 +171,9 @@ class GLFrame:
     def _upload(self, scene: Scene, meshes) -> None:
         import moderngl
 
-        from ..render.geometry import object_mesh
+        from ..render.geometry import scene_meshes
         ctx, settings = self.ctx, scene.render
+        meshes = scene_meshes(scene, meshes)
         size = (self.width, self.height)
         self._color = ctx.renderbuffer(size, 4, dtype=self.dtype)
         self._depth = ctx.depth_renderbuffer(size)
@@ -180,7 +181,7 @@ class GLFrame:
         self._buffers, self.draws = [], []
         aspect = self.width / self.height
         for k, obj in enumerate(scene.objects):
-            mesh = meshes[k] if meshes is not None else object_mesh(obj, scene.base_dir)
+            mesh = meshes[k]
             lighting, modelview, projection = object_state(scene, k, aspect=aspect)
             key = state_key(lighting, normalize=settings.normalize, rescale_normal=settings.rescale_normal)
             prog = program(shader_code(key, self.shading, GL_VERSION))

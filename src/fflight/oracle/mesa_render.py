@@ -130,11 +130,10 @@ class FixedFunctionScene:
 def render_fixed_function(scene: Scene, *, width: Optional[int] = None, height: Optional[int] = None,
                           shading: Optional[str] = None, meshes=None) -> np.ndarray:
     """(H, W, 4) float32: ``scene`` drawn by Mesa's fixed-function pipeline, top row first."""
-    from ..render.geometry import object_mesh
+    from ..render.geometry import scene_meshes
     W = scene.render.width if width is None else width
     H = scene.render.height if height is None else height
-    if meshes is None:
-        meshes = [object_mesh(o, scene.base_dir) for o in scene.objects]
+    meshes = scene_meshes(scene, meshes)
     ff = FixedFunctionScene(scene, W, H, meshes, dtype=np.float64)
     ff.draw(shading)
     return ff.read()

@@ -21,7 +21,7 @@ from ..output import Image
 from ..raster import clip_triangles, front_facing, rasterize, signed_area, to_window
 from ..scene.document import MAX_VIEWPORT, SHADINGS, Scene
 from ..transform import place_lights
-from .geometry import ObjectGeometry, object_mesh, prepare_object
+from .geometry import ObjectGeometry, prepare_object, scene_meshes
 from .resolve import resolve_image
 
 __all__ = ["render", "Frame", "rasterize_scene"]
@@ -78,7 +78,7 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
                     shading: Optional[str] = None, meshes=None, specular: str = "blinn",
                     progress: Optional[Callable[[str], None]] = None) -> Frame:
     """Run every stage up to and including rasterisation; see :func:`render`."""
-    from ..errors import FflightError, SceneError
+    from ..errors import SceneError
     settings = scene.render
     W = _check_size("width", settings.width if width is None else width)
     H = _check_size("height", settings.height if height is None else height)
@@ -91,13 +91,11 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
 
     view = scene.camera.view_matrix()
     projection = scene.camera.projection_matrix(W / H)
+    meshes = scene_meshes(scene, meshes)
     objects, offsets = [], [0]
     for k, obj in enumerate(scene.objects):
         step(f"lighting object {k}")
-        try:
-            mesh = meshes[k] if meshes is not None else object_mesh(obj, scene.base_dir)
-        except FflightError as e:
-            raise e.with_prefix(f"objects[{k}]") from None
+        mesh = meshes[k]
         lighting = place_lights(scene.lighting(k), view)       # glLight after gluLookAt
         g = prepare_object(mesh, view @ obj.model_matrix(), projection, lighting, settings, shading, specular)
         objects.append(g)

@@ -15,7 +15,7 @@ from ..scene.document import BUILTIN_MESHES, RenderSettings, SceneObject
 from ..state import Lighting
 from ..transform import vertex_stage
 
-__all__ = ["ObjectGeometry", "object_mesh", "prepare_object"]
+__all__ = ["ObjectGeometry", "object_mesh", "scene_meshes", "prepare_object"]
 
 
 @functools.lru_cache(maxsize=32)
@@ -45,6 +45,21 @@ def object_mesh(obj: SceneObject, base_dir: Path):
     except OSError:
         mtime = -1.0
     return _cached_mesh(obj.mesh, (), str(path), mtime)
+
+
+def scene_meshes(scene, meshes=None) -> list:
+    """One mesh per object: ``meshes`` when given, else loaded; a mesh error names the
+    mesh file and the object (``objects[k]``)."""
+    from ..errors import FflightError
+    if meshes is not None:
+        return list(meshes)
+    out = []
+    for k, obj in enumerate(scene.objects):
+        try:
+            out.append(object_mesh(obj, scene.base_dir))
+        except FflightError as e:
+            raise e.with_prefix(f"objects[{k}]") from None
+    return out
 
 
 @dataclass(frozen=True)

@@ -131,6 +131,13 @@ def _numbers(rows, lines, file, what, counts, allowed):
     return out, width
 
 
+def _plural(what: str, count: int) -> str:
+    """'vertex' → 'vertices', 'normal' → 'normals' (1 stays singular)."""
+    if count == 1:
+        return what
+    return what[:-2] + "ices" if what.endswith("ex") else what + "s"
+
+
 def _obj_indices(tokens, count, line_of, file, what) -> np.ndarray:
     """1-based or negative (relative to ``count`` items so far) OBJ indices, 0-based."""
     try:
@@ -146,7 +153,8 @@ def _obj_indices(tokens, count, line_of, file, what) -> np.ndarray:
         b = int(np.flatnonzero(wrong)[0])
         c = int(count[b])
         raise mesh_error(file, f"line {line_of[b]}: {what} index {i[b]} is out of range",
-                   f"1..{c} or -{c}..-1 ({c} {what}s defined so far)", value=int(i[b]))
+                   f"1..{c} or -{c}..-1 ({c} {_plural(what, c)} "
+                   "defined so far)", value=int(i[b]))
     return j
 
 
