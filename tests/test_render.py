@@ -176,3 +176,15 @@ def test_cli_render_demo_in_empty_dir_and_no_clobber(tmp_path):
     assert "bad.toml: lights[0].spot_cutoff = 100" in r.stderr
     assert (tmp_path / "demo.png").read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml", "demo.png"]
+
+
+def test_cli_bad_arguments_and_unwritable_output_exit_1(tmp_path, capsys):
+    from fflight.cli import main
+    with pytest.raises(SystemExit) as e:
+        main(["render", "--width", "wide"])
+    assert e.value.code == 1
+    assert main(["render", "--width", "8", "--height", "8", "--backend", "cpu",
+                 "-o", str(tmp_path / "no" / "such" / "dir.png")]) == 1
+    err = capsys.readouterr().err
+    assert f"cannot write {tmp_path / 'no' / 'such' / 'dir.png'}: No such file or directory" in err
+    assert "Traceback" not in err
