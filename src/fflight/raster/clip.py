@@ -65,6 +65,17 @@ class ClippedMesh:
         return int(np.count_nonzero(self.src[:, 0] == self.src[:, 1]))
 
 
+def vertices_and_triangles(name: str, verts, tris):
+    """``verts`` as contiguous (M, 4) float64 and ``tris`` as (T, 3) int64, or a ValueError."""
+    verts = np.ascontiguousarray(verts, dtype=np.float64)
+    tris = np.ascontiguousarray(tris, dtype=np.int64)
+    if verts.ndim != 2 or verts.shape[1] != 4:
+        raise ValueError(f"{name} must have shape (M, 4), got {verts.shape}")
+    if tris.ndim != 2 or tris.shape[1] != 3:
+        raise ValueError(f"tris must have shape (T, 3), got {tris.shape}")
+    return verts, tris
+
+
 def clip_triangles(clip, tris) -> ClippedMesh:
     """Clip triangles against the near and far planes in homogeneous clip space.
 
@@ -90,12 +101,7 @@ def clip_triangles(clip, tris) -> ClippedMesh:
     compiled loop.  A crossing triangle whose clipped region would reach z = w = 0 (only
     possible for input with w <= 0 that no finite eye-space point gives) is dropped.
     """
-    clip = np.ascontiguousarray(clip, dtype=np.float64)
-    tris = np.ascontiguousarray(tris, dtype=np.int64)
-    if clip.ndim != 2 or clip.shape[1] != 4:
-        raise ValueError(f"clip must have shape (N, 4), got {clip.shape}")
-    if tris.ndim != 2 or tris.shape[1] != 3:
-        raise ValueError(f"tris must have shape (T, 3), got {tris.shape}")
+    clip, tris = vertices_and_triangles("clip", clip, tris)
     n = clip.shape[0]
     n_tris = tris.shape[0]
     cls, counts = _kernels.classify_triangles(clip, tris, 4 * numba.get_num_threads())

@@ -42,6 +42,7 @@ import numba
 import numpy as np
 
 from . import _kernels
+from .clip import vertices_and_triangles
 
 __all__ = ["Fragments", "rasterize"]
 
@@ -103,12 +104,7 @@ def rasterize(win, tris, width: int, height: int, *, depth_test: bool = True) ->
         raise ValueError(f"width, height = {width}, {height}: must be positive")
     if width > 32767 or height > 32767:
         raise ValueError(f"width, height = {width}, {height}: at most 32767 pixels")
-    win = np.ascontiguousarray(win, dtype=np.float64)
-    tris = np.ascontiguousarray(tris, dtype=np.int64)
-    if win.ndim != 2 or win.shape[1] != 4:
-        raise ValueError(f"win must have shape (M, 4), got {win.shape}")
-    if tris.ndim != 2 or tris.shape[1] != 3:
-        raise ValueError(f"tris must have shape (T, 3), got {tris.shape}")
+    win, tris = vertices_and_triangles("win", win, tris)
 
     if tris.shape[0] == 0:
         return Fragments(np.full((height, width), -1, dtype=np.int32),

@@ -126,8 +126,8 @@ def rasterize_scene(scene: Scene, *, width: Optional[int] = None, height: Option
         full[t >= 0] = kept[t[t >= 0]]
         frags = type(frags)(tri=full, bary=frags.bary, depth=frags.depth)
     return Frame(width=W, height=H, shading=shading, objects=tuple(objects),
-                 vertex_offset=np.asarray(offsets), input_tris=tris, tri_src=cm.tri_src, tris=cm.tris, src=cm.src, t=cm.t, win=win,
-                 tri_start=tri_start, front=front, fragments=frags)
+                 vertex_offset=np.asarray(offsets), input_tris=tris, tri_src=cm.tri_src, tris=cm.tris,
+                 src=cm.src, t=cm.t, win=win, tri_start=tri_start, front=front, fragments=frags)
 
 
 def render(scene: Scene, *, width: Optional[int] = None, height: Optional[int] = None,

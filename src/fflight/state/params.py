@@ -103,6 +103,8 @@ class Light(_Params):
 
     def resolved(self, index: int) -> "Light":
         """This light with ``None`` colours replaced by GL's initial value for ``index``."""
+        if self.diffuse is not None and self.specular is not None:
+            return self                 # already explicit: no copy, no second validation
         c = WHITE if index == 0 else BLACK
         return dataclasses.replace(
             self,
